@@ -1,0 +1,31 @@
+# pscontrol: one configure builds the host side (g++, C++17) and, as an ExternalProject with its own
+# toolchain, the AVR side (avr-g++, C++14). Host executables land in build/bin, AVR images in build/fw.
+cmake_minimum_required(VERSION 3.16)
+project(pscontrol VERSION 0.1.0 LANGUAGES CXX C)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+add_compile_options(-Wall -Wextra -Werror)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(PSC_ROOT ${CMAKE_SOURCE_DIR})
+set(FW_OUTPUT_DIR ${CMAKE_BINARY_DIR}/fw)
+
+include(ExternalProject)
+ExternalProject_Add(avr_images
+  SOURCE_DIR ${CMAKE_SOURCE_DIR}/avr
+  BINARY_DIR ${CMAKE_BINARY_DIR}/avr-build
+  CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${CMAKE_SOURCE_DIR}/cmake/avr-gcc.cmake
+             -DFW_OUTPUT_DIR=${FW_OUTPUT_DIR}
+             -DCMAKE_BUILD_TYPE=MinSizeRel
+  BUILD_ALWAYS ON
+  INSTALL_COMMAND "")
+
+add_subdirectory(lib/pscontrol)
+add_subdirectory(tools/psctl)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,40 @@
+// Fixed-point conventions shared by every control law (AVR and host).
+//
+// Signals (w, y, e, u) are int16 "counts" of 5 V / 1024 = 4.8828125 mV: the ADC's LSB and the 10-bit PWM's
+// LSB are the same size, so a gain of 1 in counts/count is a gain of 1 in V/V. Inputs and outputs are
+// limited to |x| <= kSignalMax (the error is clamped to that range before it enters a law).
+//
+// Coefficients and controller states are int32 in Q16 (16 fraction bits): a coefficient of 1.0 is 65536,
+// an output of 512 counts is 512 * 65536. Products coefficient x signal are exact int32 because every
+// law's configure() refuses coefficient sets whose worst-case sum could leave int32 (see headroom checks).
+#pragma once
+#include <stdint.h>
+
+namespace pscontrol {
+
+constexpr int kFracBits = 16;
+constexpr int32_t kQ16One = int32_t(1) << kFracBits;
+constexpr int16_t kSignalMax = 1024;                    // counts; 1024 counts = 5.000 V
+constexpr int32_t kSignalMaxQ16 = int32_t(kSignalMax) * kQ16One;
+constexpr int32_t kInt32Max = 2147483647;
+
+inline int32_t to_q16(int16_t counts) { return int32_t(counts) * kQ16One; }
+
+// Round a Q16 value to the nearest count (ties up). Arithmetic right shift of a negative int32 is what
+// both avr-gcc and g++ do (implementation-defined in C++14, documented by GCC).
+inline int16_t round_q16(int32_t q) { return int16_t((q + (kQ16One / 2)) >> kFracBits); }
+
+inline int32_t clamp32(int32_t v, int32_t lo, int32_t hi) { return v < lo ? lo : (v > hi ? hi : v); }
+inline int16_t clamp16(int16_t v, int16_t lo, int16_t hi) { return v < lo ? lo : (v > hi ? hi : v); }
+
+// The control error w - y, clamped to +-kSignalMax so that the headroom checks hold for any input.
+inline int16_t control_error(int16_t w, int16_t y) {
+    // int is 16 bits on the AVR: clamp the operands first so the difference cannot overflow.
+    const int16_t lo = int16_t(-kSignalMax);
+    int16_t e = int16_t(clamp16(w, lo, kSignalMax) - clamp16(y, lo, kSignalMax));
+    return clamp16(e, lo, kSignalMax);
+}
+
+inline int32_t abs32(int32_t v) { return v < 0 ? -v : v; }
+
+}  // namespace pscontrol
