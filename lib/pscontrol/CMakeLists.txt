@@ -3,6 +3,5 @@
 add_library(pscontrol STATIC
   src/coefficients.cpp
   src/controller.cpp
-  src/laws.cpp
   src/params.cpp)
 target_include_directories(pscontrol PUBLIC include)

@@ -12,6 +12,7 @@ const char* status_text(Status s) {
         case Status::limits_invalid: return "limits invalid";
         case Status::gain_too_high: return "gain too high for fixed point";
         case Status::unstable_recursion: return "unstable recursion";
+        case Status::coefficients_invalid: return "coefficients invalid";
     }
     return "unknown";
 }

@@ -39,6 +39,31 @@ struct RecursiveCoefficients {
     int32_t b2;
 };
 
+enum class Algorithm : uint8_t { ps = 0, euler_pi, euler_pid, bilinear_pi, bilinear_pid };
+constexpr uint8_t kAlgorithmCount = 5;
+
+// All five laws in one shape, so that one controller object can switch between them at run time:
+//   ps:         k0 = kp, k1 = ki
+//   euler_*:    k0 = kp, k1 = ki, k2 = kd (0 for PI)
+//   bilinear_*: k0..k2 = b0..b2, a1, a2
+struct Coefficients {
+    int32_t k0;
+    int32_t k1;
+    int32_t k2;
+    int8_t a1;
+    int8_t a2;
+};
+
+Status design(Algorithm a, const ControllerParams& p, Coefficients& out);
+Status check(Algorithm a, const Coefficients& c);
+
+inline Coefficients to_unified(const PsCoefficients& c) { return {c.kp, c.ki, 0, 0, 0}; }
+inline Coefficients to_unified(const EulerCoefficients& c) { return {c.kp, c.ki, c.kd, 0, 0}; }
+inline Coefficients to_unified(const RecursiveCoefficients& c) { return {c.b0, c.b1, c.b2, c.a1, c.a2}; }
+inline void from_unified(const Coefficients& c, PsCoefficients& t) { t = {c.k0, c.k1}; }
+inline void from_unified(const Coefficients& c, EulerCoefficients& t) { t = {c.k0, c.k1, c.k2}; }
+inline void from_unified(const Coefficients& c, RecursiveCoefficients& t) { t = {c.a1, c.a2, c.k0, c.k1, c.k2}; }
+
 // Each returns ok and writes `out`, or an error and leaves `out` untouched.
 Status design_ps(const ControllerParams& p, PsCoefficients& out);
 Status design_euler(const ControllerParams& p, bool with_derivative, EulerCoefficients& out);

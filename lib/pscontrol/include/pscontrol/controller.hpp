@@ -1,123 +1,97 @@
-// A controller: one control law plus output limits, manual/automatic mode and bumpless transfer.
+// A controller: any of the five laws, with output limits, manual/automatic mode, anti-reset-windup and
+// bumpless transfer. One object switches laws at run time (the firmware's `set algo`), and one copy of
+// the code serves all of them, which keeps the ATmega88 image small.
 //
-//   pscontrol::PsController pid;
-//   pid.configure(pscontrol::kChamrazDefaults);   // K_R = 1, T_I = 0.5 s, T_v = 0.11 s
-//   pid.set_limits(0, 1024);                      // 0 .. 5 V in counts
-//   pid.set_mode(pscontrol::Mode::automatic);
-//   every T_v:  u = pid.update(w_counts, y_counts);   // apply u to the PWM
+//   pscontrol::Controller ctl;
+//   ctl.configure(pscontrol::Algorithm::ps, pscontrol::kChamrazDefaults);  // K_R 1, T_I 0.5 s, T_v 0.11 s
+//   ctl.set_limits(0, 1024);                                               // 0 .. 5 V in counts
+//   ctl.set_mode(pscontrol::Mode::automatic);
+//   every T_v:  u = ctl.update(w_counts, y_counts);                        // apply u to the PWM
 //
-// Bumpless transfer. In manual mode the law tracks the manual output and the error every sample. The
-// first automatic sample after a switch (or after a parameter or limit change) outputs the previous
-// output unchanged and re-tracks; the law acts from the next sample on, so no K_P * e step appears.
-// Switching to manual keeps the last automatic output as the manual output.
+// The laws (Q16 state, see fixed_point.hpp and coefficients.hpp):
+//   ps           m(n) = m(n-1) + kp (e(n) - e(n-1)) + ki e(n-1)           Chamraz eq. 4, velocity form
+//   euler_pi/pid u(n) = kp e(n) + I(n) + kd (e(n) - e(n-1)), I += ki e(n)  Bengtsson eq. 8 / 9
+//   bilinear_*   u(n) = a1 u(n-1) + a2 u(n-2) + b0 e(n) + b1 e(n-1) + b2 e(n-2)   eq. 20 / 21
+//
+// Anti-reset-windup, tied to the actuator limits:
+//   ps, bilinear: the stored past outputs are the clamped ones (what the actuator did), so the state
+//                 never leaves [lo, hi] and the law leaves a limit as soon as the error asks for it.
+//   euler:        while saturated, the running sum may move away from the limit freely but towards it
+//                 only as far as needed to put the output exactly on the limit.
+// Bumpless transfer: in manual mode the law tracks the manual output and the error every sample. The
+// first automatic sample after a switch (or after a parameter, algorithm or limit change) outputs the
+// previous output unchanged and re-tracks; the law acts from the next sample on, so no K_P e step
+// appears. Switching to manual keeps the last automatic output as the manual output.
 #pragma once
 #include <stdint.h>
 
+#include "pscontrol/coefficients.hpp"
 #include "pscontrol/fixed_point.hpp"
-#include "pscontrol/laws.hpp"
 
 namespace pscontrol {
 
 enum class Mode : uint8_t { manual = 0, automatic = 1 };
 
-template <class Law>
 class Controller {
 public:
-    using Coefficients = typename Law::Coefficients;
-
-    // Designs and installs the coefficients; on error nothing changes.
-    Status configure(const ControllerParams& p) {
-        Coefficients c;
-        Status s = Law::design(p, c);
-        if (s == Status::ok) install(c);
-        return s;
-    }
-    // Installs a ready coefficient set (e.g. the integers of Bengtsson's Table 2) after checking it.
-    Status set_coefficients(const Coefficients& c) {
-        Status s = Law::check(c);
-        if (s == Status::ok) install(c);
-        return s;
-    }
+    // Designs and installs the coefficients of algorithm a; on error nothing changes.
+    Status configure(Algorithm a, const ControllerParams& p);
+    // Installs a ready coefficient set (e.g. from a design tool) after checking it.
+    Status set_coefficients(Algorithm a, const Coefficients& c);
     // Output limits in counts, within +-kSignalMax. The present output is clamped into them.
-    Status set_limits(int16_t lo, int16_t hi) {
-        if (lo > hi || lo < -kSignalMax || hi > kSignalMax) return Status::limits_invalid;
-        lo_ = to_q16(lo);
-        hi_ = to_q16(hi);
-        out_ = clamp32(out_, lo_, hi_);
-        manual_ = clamp16(manual_, lo, hi);
-        transfer_ = true;
-        return Status::ok;
-    }
-    void set_mode(Mode m) {
-        if (m == mode_) return;
-        if (m == Mode::manual) manual_ = round_q16(out_);
-        transfer_ = true;
-        mode_ = m;
-    }
+    Status set_limits(int16_t lo, int16_t hi);
+    void set_mode(Mode m);
     // The operator's output in manual mode (clamped to the limits); applied from the next update.
-    void set_manual_output(int16_t m) { manual_ = clamp16(m, round_q16(lo_), round_q16(hi_)); }
+    void set_manual_output(int16_t m);
     // Steady state at output u0 (clamped) with zero error history; the mode is kept.
-    void reset(int16_t u0) {
-        out_ = clamp32(to_q16(clamp16(u0, -kSignalMax, kSignalMax)), lo_, hi_);
-        manual_ = round_q16(out_);
-        law_.reset(out_);
-        transfer_ = false;
-        sat_ = 0;
-    }
-
+    void reset(int16_t u0);
     // One sample: setpoint and measurement in counts; returns the output in counts.
-    int16_t update(int16_t w, int16_t y) {
-        int16_t e = control_error(w, y);
-        if (mode_ == Mode::manual) {
-            out_ = to_q16(manual_);
-            law_.track(c_, out_, e);
-            sat_ = 0;
-        } else if (transfer_) {
-            law_.track(c_, out_, e);
-            transfer_ = false;
-        } else {
-            out_ = law_.step(c_, e, lo_, hi_, sat_);
-        }
-        e_ = e;
-        return round_q16(out_);
-    }
+    int16_t update(int16_t w, int16_t y);
 
     int16_t output() const { return round_q16(out_); }
     int32_t output_q16() const { return out_; }
-    int16_t error() const { return e_; }
+    int16_t error() const { return e1_; }       // the error of the last sample
     int8_t saturation() const { return sat_; }  // +1 at the upper limit, -1 at the lower, 0 inside
     Mode mode() const { return mode_; }
     int16_t manual_output() const { return manual_; }
+    Algorithm algorithm() const { return alg_; }
     const Coefficients& coefficients() const { return c_; }
 
 private:
-    void install(const Coefficients& c) {
-        c_ = c;
-        transfer_ = true;  // re-track at the next sample: a parameter change is bumpless as well
-    }
+    void track(int16_t e);
+    int32_t step(int16_t e);
 
-    Law law_;
     Coefficients c_{};
     int32_t lo_ = 0;
     int32_t hi_ = kSignalMaxQ16;
-    int32_t out_ = 0;
+    int32_t out_ = 0;  // the output; also m(n-1) of the PS and u(n-1) of the recursive laws
+    int32_t s_ = 0;    // the running sum I (euler) or u(n-2) (recursive)
+    int16_t e1_ = 0, e2_ = 0;
     int16_t manual_ = 0;
-    int16_t e_ = 0;
+    Algorithm alg_ = Algorithm::ps;
     Mode mode_ = Mode::manual;
-    bool transfer_ = true;
+    bool transfer_ = true;  // re-track at the next sample
     int8_t sat_ = 0;
 };
 
-using PsController = Controller<PsLaw>;
-using EulerPi = Controller<EulerLaw<false>>;
-using EulerPid = Controller<EulerLaw<true>>;
-using BilinearPi = Controller<RecursiveLaw<false>>;
-using BilinearPid = Controller<RecursiveLaw<true>>;
+// Typed views for code that uses one law only (tests, host tools): the same object with the
+// algorithm fixed and the coefficients in the law's own names.
+template <Algorithm A, class Typed>
+class LawController : public Controller {
+public:
+    Status configure(const ControllerParams& p) { return Controller::configure(A, p); }
+    Status set_coefficients(const Typed& c) { return Controller::set_coefficients(A, to_unified(c)); }
+    Typed coefficients() const {
+        Typed t;
+        from_unified(Controller::coefficients(), t);
+        return t;
+    }
+};
 
-extern template class Controller<PsLaw>;
-extern template class Controller<EulerLaw<false>>;
-extern template class Controller<EulerLaw<true>>;
-extern template class Controller<RecursiveLaw<false>>;
-extern template class Controller<RecursiveLaw<true>>;
+using PsController = LawController<Algorithm::ps, PsCoefficients>;
+using EulerPi = LawController<Algorithm::euler_pi, EulerCoefficients>;
+using EulerPid = LawController<Algorithm::euler_pid, EulerCoefficients>;
+using BilinearPi = LawController<Algorithm::bilinear_pi, RecursiveCoefficients>;
+using BilinearPid = LawController<Algorithm::bilinear_pid, RecursiveCoefficients>;
 
 }  // namespace pscontrol

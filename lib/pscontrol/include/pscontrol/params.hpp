@@ -32,6 +32,7 @@ enum class Status : uint8_t {
     limits_invalid,
     gain_too_high,       // the worst-case sum would leave int32: refused instead of overflowing
     unstable_recursion,  // a recursive law whose homogeneous solution grows (pole outside / repeated on |z|=1)
+    coefficients_invalid,  // a coefficient the algorithm does not have is non-zero
 };
 
 // Short lower-case reason, suitable for the firmware's "err <reason>" replies.
