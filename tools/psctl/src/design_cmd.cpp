@@ -3,9 +3,13 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <algorithm>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <nlohmann/json.hpp>
 
+#include "../design/closed_loop.hpp"
 #include "../design/sampling_design.hpp"
 #include "../design/ziegler_nichols.hpp"
 
@@ -113,6 +117,73 @@ void run_rc(const RcOptions& o) {
     std::printf("  T_OP for 1 LSB pk-pk (exact)      %10.4f ms\n", p["top_ripple_1lsb_exact_s"].get<double>() * 1e3);
 }
 
+struct LoopOptions {
+    double kr = 1.0, ti = 0.5, tv = 0.11, timeconst = 0.5, w = 3.0, duration = 8.0;
+    std::string csv;
+    bool json = false;
+};
+
+// The closed-loop reference table: the PS law (forward rectangle, as eq. 4) and, for comparison, the
+// backward-rectangle variant, for eps = 0, 0.5, 1 against the paper's t_reg.
+void run_loop(const LoopOptions& o) {
+    using namespace psdesign;
+    ordered_json rows = ordered_json::array();
+    std::FILE* csv = o.csv.empty() ? nullptr : std::fopen(o.csv.c_str(), "w");
+    if (!o.csv.empty() && !csv) throw std::runtime_error("cannot write " + o.csv);
+    if (csv) std::fprintf(csv, "variant,eps,t_s,w_V,y_V,u_V\n");
+    for (int backward = 0; backward < 2; ++backward) {
+        for (double eps : {0.0, 0.5, 1.0}) {
+            LoopConfig c;
+            c.kp = o.kr;
+            c.ti = o.ti;
+            c.tv = o.tv;
+            c.eps = eps;
+            c.plant_t = o.timeconst;
+            c.setpoints = {{0.0, o.w}};
+            c.duration = o.duration;
+            std::vector<TracePoint> tr;
+            if (!backward) {
+                tr = simulate_loop(c);
+            } else {
+                double m = 0, e1 = 0;
+                tr = simulate_loop(c, [&](double w, double y) {
+                    const double e = w - y;
+                    m = std::min(c.u_max, std::max(0.0, m + o.kr * (e - e1) + o.kr * o.tv / o.ti * e));
+                    e1 = e;
+                    return m;
+                });
+            }
+            const auto m = step_metrics(output_samples(tr), 0.0, o.duration, 0.0, o.w);
+            const double tw = o.timeconst;  // K_R = 1, T_I = T: T_w = T (inverse dynamics)
+            rows.push_back({{"variant", backward ? "backward" : "forward"},
+                            {"eps", eps},
+                            {"overshoot_pct", m.overshoot_pct},
+                            {"rise_s", m.rise_s},
+                            {"settling_2pct_s", m.settling_2pct_s},
+                            {"settling_1pct_s", m.settling_1pct_s},
+                            {"t_reg_paper_s", t_reg_paper(tw, o.tv, eps)}});
+            if (csv)
+                for (const auto& p : tr)
+                    std::fprintf(csv, "%s,%g,%.4f,%.6f,%.6f,%.6f\n", backward ? "backward" : "forward", eps, p.t,
+                                 p.w, p.y, p.u);
+        }
+    }
+    if (csv) std::fclose(csv);
+    if (o.json) {
+        std::cout << rows.dump(2) << "\n";
+        return;
+    }
+    std::printf("PS on the ideal RC: K_R = %g, T_I = %g s, T_v = %g s, T = %g s, step 0 -> %g V\n", o.kr, o.ti, o.tv,
+                o.timeconst, o.w);
+    std::printf("  integral    eps  overshoot  rise 10-90  settle 2%%  settle 1%%  paper t_reg\n");
+    for (const auto& r : rows)
+        std::printf("  %-9s %5.2f %9.2f%% %9.3f s %8.3f s %8.3f s %9.3f s\n",
+                    r["variant"].get<std::string>().c_str(), r["eps"].get<double>(), r["overshoot_pct"].get<double>(),
+                    r["rise_s"].get<double>(), r["settling_2pct_s"].get<double>(), r["settling_1pct_s"].get<double>(),
+                    r["t_reg_paper_s"].get<double>());
+    std::printf("  (forward = eq. 4: e(n-1) in the integral, the firmware's law; backward = e(n), for comparison)\n");
+}
+
 }  // namespace
 
 void add_design_commands(CLI::App& app) {
@@ -138,6 +209,18 @@ void add_design_commands(CLI::App& app) {
     crc->add_option("--duty", rc->duty, "duty cycle for the ripple check")->capture_default_str()->check(CLI::Range(0.0, 1.0));
     crc->add_flag("--json", rc->json, "one JSON object instead of the table");
     crc->callback([rc] { run_rc(*rc); });
+
+    auto lp = std::make_shared<LoopOptions>();
+    auto* clp = design->add_subcommand("loop", "closed-loop reference: PS on the ideal RC (Chamraz Fig. 12)");
+    clp->add_option("--kr", lp->kr, "controller gain K_R")->capture_default_str()->check(CLI::PositiveNumber);
+    clp->add_option("--ti", lp->ti, "integral time T_I [s]")->capture_default_str()->check(CLI::PositiveNumber);
+    clp->add_option("--tv", lp->tv, "sampling period T_v [s]")->capture_default_str()->check(CLI::PositiveNumber);
+    clp->add_option("--timeconst", lp->timeconst, "plant time constant T [s]")->capture_default_str()->check(CLI::PositiveNumber);
+    clp->add_option("--w", lp->w, "setpoint step [V]")->capture_default_str()->check(CLI::Range(0.0, 5.0));
+    clp->add_option("--duration", lp->duration, "simulated time [s]")->capture_default_str()->check(CLI::PositiveNumber);
+    clp->add_option("--csv", lp->csv, "write the traces (variant,eps,t_s,w_V,y_V,u_V)");
+    clp->add_flag("--json", lp->json, "one JSON array instead of the table");
+    clp->callback([lp] { run_loop(*lp); });
 }
 
 }  // namespace psctl
