@@ -184,5 +184,5 @@ TEST(Recursion, UnstableSetIsRefusedAndTheControllerKeepsItsCoefficients) {
     EXPECT_EQ(ctl.coefficients().a2, 1);
     // A PI recursion may not carry second-order terms.
     BilinearPi pi;
-    EXPECT_EQ(pi.set_coefficients({0, 1, 65536, 0, 0}), Status::unstable_recursion);
+    EXPECT_EQ(pi.set_coefficients({0, 1, 65536, 0, 0}), Status::coefficients_invalid);
 }

@@ -5,31 +5,35 @@
 namespace pscontrol {
 namespace {
 
-// Code size matters on the ATmega88 (all five laws share 6 KB with the application), so the 64-bit
-// arithmetic lives in term_q24() alone and everything else is 32-bit.
+// Code size matters on the ATmega88 (all five laws share 6 KB with the application): the 64-bit
+// arithmetic lives in term() alone, one design and one check serve every law, the rest is 32-bit.
 //
 // Headroom in 32 bits: a law is safe when 2^26 + 1024 * sum(|q_i| * m_i) <= 2^31 - 1, where q_i are
 // its Q16 coefficients and m_i how many full-scale errors (1024 counts) each multiplies in the worst
 // case. That is sum(|q_i| * m_i) <= kHeadroom.
 constexpr uint32_t kHeadroom = (uint32_t(kInt32Max) - uint32_t(kSignalMaxQ16)) / uint32_t(kSignalMax);
 
-// Terms are formed in Q24 and capped: any term above kTermCap makes its coefficient exceed kHeadroom,
-// so the cap keeps sums of three terms inside int32 and signals "gain too high".
-constexpr int kTermBits = 24;
+// The three physical terms, each rounded once in 24..25 fraction bits and capped at kTermCap: a
+// term above the cap makes its coefficient exceed kHeadroom, and the cap keeps sums of three terms
+// inside int32.
+//   kp  = K_P                 in Q24
+//   ki2 = K_P T_s / (2 T_I)   in Q24   (Bengtsson's Ki'; the Euler/PS ki is 2 ki2)
+//   kd2 = 2 K_P T_D / T_s     in Q24   (Bengtsson's Kd'; the Euler kd is kd2 / 2), formed in Q25
 constexpr int32_t kTermCap = int32_t(1) << 29;
-static_assert(uint64_t(kHeadroom) << (kTermBits - kFracBits) < uint64_t(kTermCap), "cap below headroom");
+static_assert((uint64_t(kHeadroom) << 8) < uint64_t(kTermCap), "cap below headroom");
 
 // kp_milli * num * 2^shift / (1000 * den), rounded to nearest, or kTermCap if larger.
-__attribute__((noinline)) int32_t term_q24(uint16_t kp_milli, uint32_t num, uint32_t den, uint8_t shift) {
-    uint64_t n = uint64_t(uint32_t(kp_milli) * uint64_t(num)) << shift;
+int32_t term(uint16_t kp_milli, uint32_t num, uint32_t den, uint8_t shift) {
+    uint64_t n = (uint64_t(kp_milli) * num) << shift;
     uint64_t q = div_round_u64(n, uint64_t(1000) * den);
     return q >= uint64_t(kTermCap) ? kTermCap : int32_t(q);
 }
 
-bool capped(int32_t t) { return t == kTermCap; }
-
-// Q24 -> Q16, round half up (arithmetic shift: floor, as on the host).
-int32_t q24_to_q16(int32_t q24) { return (q24 + (int32_t(1) << (kTermBits - kFracBits - 1))) >> (kTermBits - kFracBits); }
+// Q(frac) -> Q16, round half up (arithmetic shift: floor, the same on the host).
+int32_t to_q16_from(int32_t v, uint8_t frac) {
+    const uint8_t drop = uint8_t(frac - kFracBits);
+    return (v + (int32_t(1) << (drop - 1))) >> drop;
+}
 
 // |q| * m added to a running sum; saturates at kHeadroom + 1 so the caller only compares.
 uint32_t add_weighted(uint32_t sum, int32_t q, uint8_t m) {
@@ -39,128 +43,94 @@ uint32_t add_weighted(uint32_t sum, int32_t q, uint8_t m) {
     return sum > kHeadroom ? kHeadroom + 1 : sum;
 }
 
+bool is_recursive(Algorithm a) { return a == Algorithm::bilinear_pi || a == Algorithm::bilinear_pid; }
+bool has_derivative(Algorithm a) { return a == Algorithm::euler_pid || a == Algorithm::bilinear_pid; }
+
 }  // namespace
 
 uint64_t div_round_u64(uint64_t num, uint64_t den) { return (num + den / 2) / den; }
 
-Status check_ps(const PsCoefficients& c) {
-    // m + kp (e - e1) + ki e1 with |m| <= 1024, |e - e1| <= 2048
-    uint32_t w = add_weighted(add_weighted(0, c.kp, 2), c.ki, 1);
+Status check(Algorithm a, const Coefficients& c) {
+    uint32_t w = 0;
+    if (!is_recursive(a)) {
+        if (c.a1 || c.a2 || (!has_derivative(a) && c.k2)) return Status::coefficients_invalid;
+        if (a == Algorithm::ps) {
+            if (c.k2) return Status::coefficients_invalid;
+            // m + kp (e - e1) + ki e1 with |m| <= 1024, |e - e1| <= 2048
+            w = add_weighted(add_weighted(0, c.k0, 2), c.k1, 1);
+        } else {
+            // |P| <= pmax = 1024 (|kp| + 2 |kd|); the ARW keeps I within [lo - pmax, hi + pmax];
+            // v = P + I + ki e  ->  1024 + 2 pmax + 1024 |ki|
+            w = add_weighted(add_weighted(add_weighted(0, c.k0, 2), c.k2, 4), c.k1, 1);
+        }
+    } else {
+        if (a == Algorithm::bilinear_pi && (c.a2 || c.k2)) return Status::coefficients_invalid;
+        // z^2 + c1 z + c0 with c1 = -a1, c0 = -a2. Jury's conditions for roots in the closed unit disk,
+        // |c0| <= 1 and |c1| <= 1 + c0, plus: no repeated root on the circle (|c1| = 2 with c0 = 1).
+        const int8_t c1 = int8_t(-c.a1), c0 = int8_t(-c.a2);
+        const int8_t ac1 = c1 < 0 ? int8_t(-c1) : c1, ac0 = c0 < 0 ? int8_t(-c0) : c0;
+        if (ac0 > 1 || ac1 > 1 + c0 || (c0 == 1 && ac1 == 2)) return Status::unstable_recursion;
+        // |u(n-1)|, |u(n-2)| <= 1024 each count once per unit of |a| (one of them is in kHeadroom)
+        const uint8_t a_sum = uint8_t(ac1 + ac0);
+        w = a_sum > 1 ? uint32_t(a_sum - 1) * uint32_t(kQ16One) : 0;
+        w = add_weighted(add_weighted(add_weighted(w, c.k0, 1), c.k1, 1), c.k2, 1);
+    }
     return w <= kHeadroom ? Status::ok : Status::gain_too_high;
 }
 
-Status check_euler(const EulerCoefficients& c) {
-    // |P| <= pmax = 1024 (|kp| + 2 |kd|); the ARW keeps I within [lo - pmax, hi + pmax];
-    // v = P + I + ki e  ->  1024 + 2 pmax + 1024 |ki|
-    uint32_t w = add_weighted(add_weighted(add_weighted(0, c.kp, 2), c.kd, 4), c.ki, 1);
-    return w <= kHeadroom ? Status::ok : Status::gain_too_high;
-}
-
-Status check_recursive(const RecursiveCoefficients& c) {
-    // z^2 + c1 z + c0 with c1 = -a1, c0 = -a2. Jury's conditions for roots in the closed unit disk,
-    // |c0| <= 1 and |c1| <= 1 + c0, plus: no repeated root on the circle (c1^2 == 4 c0 with c0 = 1).
-    int8_t c1 = int8_t(-c.a1), c0 = int8_t(-c.a2);
-    int8_t ac1 = c1 < 0 ? int8_t(-c1) : c1, ac0 = c0 < 0 ? int8_t(-c0) : c0;
-    if (ac0 > 1 || ac1 > 1 + c0) return Status::unstable_recursion;
-    if (c0 == 1 && ac1 == 2) return Status::unstable_recursion;
-    // |u(n-1)|, |u(n-2)| <= 1024 each count once per unit of |a|; the errors once each.
-    uint32_t w = uint32_t(ac1 + ac0 - 1) * (kSignalMaxQ16 / kSignalMax);
-    if (ac1 + ac0 == 0) w = 0;
-    w = add_weighted(add_weighted(add_weighted(w, c.b0, 1), c.b1, 1), c.b2, 1);
-    return w <= kHeadroom ? Status::ok : Status::gain_too_high;
+Status design(Algorithm a, const ControllerParams& p, Coefficients& out) {
+    Status s = check_ranges(p);
+    if (s != Status::ok) return s;
+    const int32_t kp = term(p.kp_milli, 1, 1, 24);                               // K_P, Q24
+    const int32_t ki2 = p.ti_ms ? term(p.kp_milli, p.ts_ms, p.ti_ms, 23) : 0;     // Ki', Q24
+    const int32_t kd2 = has_derivative(a) ? term(p.kp_milli, p.td_ms, p.ts_ms, 25) : 0;  // Kd', Q24
+    if (kp == kTermCap || ki2 == kTermCap || kd2 == kTermCap) return Status::gain_too_high;
+    Coefficients c = {0, 0, 0, 0, 0};
+    if (!is_recursive(a)) {
+        // ps: m += kp (e - e1) + ki e1;  euler: u = kp e + I + kd (e - e1), I += ki e
+        c.k0 = to_q16_from(kp, 24);
+        c.k1 = to_q16_from(2 * ki2, 24);  // ki = K_P T_s / T_I = 2 Ki'
+        c.k2 = to_q16_from(kd2, 25);      // kd = K_P T_D / T_s = Kd' / 2
+    } else if (!has_derivative(a)) {
+        // Eq. 20: b0 = Kp + Ki', b1 = -Kp + Ki'
+        c.a1 = 1;
+        c.k0 = to_q16_from(kp + ki2, 24);
+        c.k1 = to_q16_from(ki2 - kp, 24);
+    } else {
+        // Eq. 21: b0 = Kp + Ki' + Kd', b1 = 2 Ki' - 2 Kd', b2 = -Kp + Ki' + Kd'
+        c.a2 = 1;
+        c.k0 = to_q16_from(kp + ki2 + kd2, 24);
+        c.k1 = to_q16_from(2 * (ki2 - kd2), 24);
+        c.k2 = to_q16_from(ki2 + kd2 - kp, 24);
+    }
+    s = check(a, c);
+    if (s == Status::ok) out = c;
+    return s;
 }
 
 Status design_ps(const ControllerParams& p, PsCoefficients& out) {
-    Status s = check_ranges(p);
-    if (s != Status::ok) return s;
-    int32_t kp = term_q24(p.kp_milli, 1, 1, kTermBits);
-    int32_t ki = p.ti_ms ? term_q24(p.kp_milli, p.ts_ms, p.ti_ms, kTermBits) : 0;
-    if (capped(kp) || capped(ki)) return Status::gain_too_high;
-    PsCoefficients c = {q24_to_q16(kp), q24_to_q16(ki)};
-    s = check_ps(c);
-    if (s == Status::ok) out = c;
+    Coefficients c;
+    Status s = design(Algorithm::ps, p, c);
+    if (s == Status::ok) from_unified(c, out);
     return s;
 }
 
 Status design_euler(const ControllerParams& p, bool with_derivative, EulerCoefficients& out) {
-    Status s = check_ranges(p);
-    if (s != Status::ok) return s;
-    int32_t kp = term_q24(p.kp_milli, 1, 1, kTermBits);
-    int32_t ki = p.ti_ms ? term_q24(p.kp_milli, p.ts_ms, p.ti_ms, kTermBits) : 0;
-    int32_t kd = with_derivative ? term_q24(p.kp_milli, p.td_ms, p.ts_ms, kTermBits) : 0;
-    if (capped(kp) || capped(ki) || capped(kd)) return Status::gain_too_high;
-    EulerCoefficients c = {q24_to_q16(kp), q24_to_q16(ki), q24_to_q16(kd)};
-    s = check_euler(c);
-    if (s == Status::ok) out = c;
+    Coefficients c;
+    Status s = design(with_derivative ? Algorithm::euler_pid : Algorithm::euler_pi, p, c);
+    if (s == Status::ok) from_unified(c, out);
     return s;
 }
 
 Status design_bilinear(const ControllerParams& p, bool with_derivative, RecursiveCoefficients& out) {
-    Status s = check_ranges(p);
-    if (s != Status::ok) return s;
-    // Eq. 20: b0 = Kp + Ki', b1 = -Kp + Ki'           with Ki' = Kp Ts / (2 Ti)
-    // Eq. 21: b0 = Kp + Ki' + Kd', b1 = 2 Ki' - 2 Kd', b2 = -Kp + Ki' + Kd'   with Kd' = 2 Kp Td / Ts
-    int32_t kp = term_q24(p.kp_milli, 1, 1, kTermBits);
-    int32_t ki = p.ti_ms ? term_q24(p.kp_milli, p.ts_ms, p.ti_ms, kTermBits - 1) : 0;
-    int32_t kd = with_derivative ? term_q24(p.kp_milli, p.td_ms, p.ts_ms, kTermBits + 1) : 0;
-    if (capped(kp) || capped(ki) || capped(kd)) return Status::gain_too_high;
-    RecursiveCoefficients c;
-    c.a1 = with_derivative ? 0 : 1;
-    c.a2 = with_derivative ? 1 : 0;
-    c.b0 = q24_to_q16(kp + ki + kd);
-    c.b1 = with_derivative ? q24_to_q16(2 * (ki - kd)) : q24_to_q16(ki - kp);
-    c.b2 = with_derivative ? q24_to_q16(ki + kd - kp) : 0;
-    s = check_recursive(c);
-    if (s == Status::ok) out = c;
+    Coefficients c;
+    Status s = design(with_derivative ? Algorithm::bilinear_pid : Algorithm::bilinear_pi, p, c);
+    if (s == Status::ok) from_unified(c, out);
     return s;
 }
 
-Status design(Algorithm a, const ControllerParams& p, Coefficients& out) {
-    Status s;
-    switch (a) {
-        case Algorithm::ps: {
-            PsCoefficients c;
-            s = design_ps(p, c);
-            if (s == Status::ok) out = to_unified(c);
-            return s;
-        }
-        case Algorithm::euler_pi:
-        case Algorithm::euler_pid: {
-            EulerCoefficients c;
-            s = design_euler(p, a == Algorithm::euler_pid, c);
-            if (s == Status::ok) out = to_unified(c);
-            return s;
-        }
-        default: {
-            RecursiveCoefficients c;
-            s = design_bilinear(p, a == Algorithm::bilinear_pid, c);
-            if (s == Status::ok) out = to_unified(c);
-            return s;
-        }
-    }
-}
-
-Status check(Algorithm a, const Coefficients& c) {
-    switch (a) {
-        case Algorithm::ps: {
-            PsCoefficients t;
-            from_unified(c, t);
-            return (c.k2 || c.a1 || c.a2) ? Status::coefficients_invalid : check_ps(t);
-        }
-        case Algorithm::euler_pi:
-        case Algorithm::euler_pid: {
-            EulerCoefficients t;
-            from_unified(c, t);
-            if (c.a1 || c.a2 || (a == Algorithm::euler_pi && c.k2)) return Status::coefficients_invalid;
-            return check_euler(t);
-        }
-        default: {
-            RecursiveCoefficients t;
-            from_unified(c, t);
-            if (a == Algorithm::bilinear_pi && (c.a2 != 0 || c.k2 != 0)) return Status::unstable_recursion;
-            return check_recursive(t);
-        }
-    }
-}
+Status check_ps(const PsCoefficients& c) { return check(Algorithm::ps, to_unified(c)); }
+Status check_euler(const EulerCoefficients& c) { return check(Algorithm::euler_pid, to_unified(c)); }
+Status check_recursive(const RecursiveCoefficients& c) { return check(Algorithm::bilinear_pid, to_unified(c)); }
 
 }  // namespace pscontrol

@@ -63,37 +63,47 @@ void Controller::reset(int16_t u0) {
 
 // The state as if the output had been out_ for a while with error e: no proportional kick follows.
 void Controller::track(int16_t e) {
-    s_ = is_euler(alg_) ? out_ - c_.k0 * e : out_;
+    s_ = is_euler(alg_) ? out_ - mul_q16(c_.k0, e) : out_;
     e1_ = e2_ = e;
 }
 
-int32_t Controller::step(int16_t e) {
-    const Coefficients& c = c_;
-    int32_t v;
-    if (alg_ == Algorithm::ps) {
-        v = out_ + c.k0 * int16_t(e - e1_) + c.k1 * e1_;
-    } else if (is_euler(alg_)) {
-        int32_t p = c.k0 * e;
-        if (c.k2) p += c.k2 * int16_t(e - e1_);
-        int32_t candidate = s_ + c.k1 * e;
-        v = p + candidate;
-        if (v > hi_) {
-            int32_t on_limit = hi_ - p;  // integrate towards the limit only until P + I sits on it
-            int32_t ceiling = s_ > on_limit ? s_ : on_limit;
-            s_ = candidate < ceiling ? candidate : ceiling;
-        } else if (v < lo_) {
-            int32_t on_limit = lo_ - p;
-            int32_t floor = s_ < on_limit ? s_ : on_limit;
-            s_ = candidate > floor ? candidate : floor;
-        } else {
-            s_ = candidate;
-        }
+// One function per law keeps each one's live values in registers (a combined function spills).
+int32_t Controller::step_ps(int16_t e) {
+    // m(n) = m(n-1) + K_R [e(n) - e(n-1)] + K_R (T_v / T_I) e(n-1)
+    const int16_t e1 = e1_;
+    e2_ = e1;
+    e1_ = e;
+    return out_ + mul_q16(c_.k0, int16_t(e - e1)) + mul_q16(c_.k1, e1);
+}
+
+int32_t Controller::step_euler(int16_t e) {
+    int32_t p = mul_q16(c_.k0, e);
+    if (c_.k2) p += mul_q16(c_.k2, int16_t(e - e1_));
+    e2_ = e1_;
+    e1_ = e;
+    const int32_t i = s_;
+    const int32_t candidate = i + mul_q16(c_.k1, e);
+    const int32_t v = p + candidate;
+    if (v > hi_) {
+        const int32_t on_limit = hi_ - p;  // integrate towards the limit only until P + I sits on it
+        const int32_t ceiling = i > on_limit ? i : on_limit;
+        s_ = candidate < ceiling ? candidate : ceiling;
+    } else if (v < lo_) {
+        const int32_t on_limit = lo_ - p;
+        const int32_t floor = i < on_limit ? i : on_limit;
+        s_ = candidate > floor ? candidate : floor;
     } else {
-        v = times_small(c.a1, out_) + c.k0 * e + c.k1 * e1_;
-        if (c.a2) v += times_small(c.a2, s_);
-        if (c.k2) v += c.k2 * e2_;
-        s_ = out_;  // u(n-2) <- u(n-1)
+        s_ = candidate;
     }
+    return v;
+}
+
+int32_t Controller::step_recursive(int16_t e) {
+    const int32_t u1 = out_;
+    int32_t v = times_small(c_.a1, u1) + mul_q16(c_.k0, e) + mul_q16(c_.k1, e1_);
+    if (c_.a2) v += times_small(c_.a2, s_);
+    if (c_.k2) v += mul_q16(c_.k2, e2_);
+    s_ = u1;  // u(n-2) <- u(n-1)
     e2_ = e1_;
     e1_ = e;
     return v;
@@ -107,9 +117,17 @@ int16_t Controller::update(int16_t w, int16_t y) {
         sat_ = 0;
         track(e);
     } else {
-        const int32_t v = step(e);
-        sat_ = v > hi_ ? 1 : (v < lo_ ? -1 : 0);
-        out_ = clamp32(v, lo_, hi_);
+        const int32_t v = alg_ == Algorithm::ps ? step_ps(e) : is_euler(alg_) ? step_euler(e) : step_recursive(e);
+        if (v > hi_) {
+            sat_ = 1;
+            out_ = hi_;
+        } else if (v < lo_) {
+            sat_ = -1;
+            out_ = lo_;
+        } else {
+            sat_ = 0;
+            out_ = v;
+        }
     }
     return round_q16(out_);
 }

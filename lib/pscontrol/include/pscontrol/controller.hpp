@@ -59,7 +59,9 @@ public:
 
 private:
     void track(int16_t e);
-    int32_t step(int16_t e);
+    int32_t step_ps(int16_t e);
+    int32_t step_euler(int16_t e);
+    int32_t step_recursive(int16_t e);
 
     Coefficients c_{};
     int32_t lo_ = 0;

@@ -37,4 +37,47 @@ inline int16_t control_error(int16_t w, int16_t y) {
 
 inline int32_t abs32(int32_t v) { return v < 0 ? -v : v; }
 
+// coefficient (Q16) x signal (counts) -> Q16. The laws' headroom checks guarantee the product fits
+// int32. On the AVR this is 7 MUL instructions inline (about 30 cycles) instead of libgcc's
+// __mulshisi3 chain (about 57 cycles plus the register saving a call forces); the bench image checks
+// it against the host build on every update.
+__attribute__((always_inline)) inline int32_t mul_q16(int32_t c, int16_t x) {
+#if defined(__AVR__) && defined(__AVR_HAVE_MUL__)
+    // Low 32 bits of c * x: byte products of c and (x mod 2^16), then subtract c << 16 when x < 0.
+    int32_t r;
+    uint8_t zero;
+    asm("clr  %[z]\n\t"
+        "mul  %A[c], %A[x]\n\t"
+        "movw %A[r], r0\n\t"
+        "mul  %C[c], %A[x]\n\t"
+        "movw %C[r], r0\n\t"
+        "mul  %B[c], %A[x]\n\t"
+        "add  %B[r], r0\n\t"
+        "adc  %C[r], r1\n\t"
+        "adc  %D[r], %[z]\n\t"
+        "mul  %D[c], %A[x]\n\t"
+        "add  %D[r], r0\n\t"
+        "mul  %A[c], %B[x]\n\t"
+        "add  %B[r], r0\n\t"
+        "adc  %C[r], r1\n\t"
+        "adc  %D[r], %[z]\n\t"
+        "mul  %B[c], %B[x]\n\t"
+        "add  %C[r], r0\n\t"
+        "adc  %D[r], r1\n\t"
+        "mul  %C[c], %B[x]\n\t"
+        "add  %D[r], r0\n\t"
+        "clr  r1\n\t"
+        "sbrs %B[x], 7\n\t"
+        "rjmp 1f\n\t"
+        "sub  %C[r], %A[c]\n\t"
+        "sbc  %D[r], %B[c]\n"
+        "1:"
+        : [r] "=&r"(r), [z] "=&r"(zero)
+        : [c] "r"(c), [x] "r"(x));
+    return r;
+#else
+    return c * x;
+#endif
+}
+
 }  // namespace pscontrol
