@@ -27,12 +27,16 @@ inline int16_t round_q16(int32_t q) { return int16_t((q + (kQ16One / 2)) >> kFra
 inline int32_t clamp32(int32_t v, int32_t lo, int32_t hi) { return v < lo ? lo : (v > hi ? hi : v); }
 inline int16_t clamp16(int16_t v, int16_t lo, int16_t hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
+// Clamp to +-kSignalMax with one unsigned comparison on the (common) in-range path.
+inline int16_t clamp_signal(int16_t v) {
+    if (uint16_t(v + kSignalMax) > uint16_t(2 * kSignalMax)) return v < 0 ? int16_t(-kSignalMax) : kSignalMax;
+    return v;
+}
+
 // The control error w - y, clamped to +-kSignalMax so that the headroom checks hold for any input.
+// int is 16 bits on the AVR: the operands are clamped first so the difference cannot overflow.
 inline int16_t control_error(int16_t w, int16_t y) {
-    // int is 16 bits on the AVR: clamp the operands first so the difference cannot overflow.
-    const int16_t lo = int16_t(-kSignalMax);
-    int16_t e = int16_t(clamp16(w, lo, kSignalMax) - clamp16(y, lo, kSignalMax));
-    return clamp16(e, lo, kSignalMax);
+    return clamp_signal(int16_t(clamp_signal(w) - clamp_signal(y)));
 }
 
 inline int32_t abs32(int32_t v) { return v < 0 ? -v : v; }
