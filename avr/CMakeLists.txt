@@ -15,3 +15,7 @@ add_executable(controller_bench bench/controller_bench.cpp)
 target_include_directories(controller_bench PRIVATE ${PSC_ROOT}/tests/bench)
 target_link_libraries(controller_bench PRIVATE pscontrol)
 psc_avr_image(controller_bench)
+
+# Links floats on purpose (see the file); checked by the test float_check_rejects_soft_float.
+add_executable(float_canary tests/float_canary.cpp)
+set_target_properties(float_canary PROPERTIES SUFFIX ".elf" RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/canary)

@@ -15,3 +15,18 @@ add_dependencies(unit_tests psctl)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 30)
 
 add_subdirectory(bench)
+
+# The integer-only guard of the AVR build: it must reject an image that links soft-float routines, and
+# accept the real images.
+find_program(AVR_NM avr-nm REQUIRED)
+find_program(AVR_SIZE avr-size REQUIRED)
+add_test(NAME float_check_rejects_soft_float
+  COMMAND ${CMAKE_COMMAND} -DELF=${CMAKE_BINARY_DIR}/avr-build/canary/float_canary.elf -DNM=${AVR_NM}
+          -DSIZE=${AVR_SIZE} -DMCU=atmega88 -DREPORT=${CMAKE_BINARY_DIR}/float_canary.size.txt
+          -P ${CMAKE_SOURCE_DIR}/cmake/check-avr-image.cmake)
+set_tests_properties(float_check_rejects_soft_float PROPERTIES
+  PASS_REGULAR_EXPRESSION "__mulsf3.*integer arithmetic only")
+add_test(NAME float_check_accepts_bench_image
+  COMMAND ${CMAKE_COMMAND} -DELF=${FW_OUTPUT_DIR}/controller_bench.elf -DNM=${AVR_NM}
+          -DSIZE=${AVR_SIZE} -DMCU=atmega88 -DREPORT=${CMAKE_BINARY_DIR}/bench.size.txt
+          -P ${CMAKE_SOURCE_DIR}/cmake/check-avr-image.cmake)

@@ -6,6 +6,7 @@
 #include <simavr/sim_io.h>
 
 #include <algorithm>
+#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -125,7 +126,13 @@ std::map<std::string, unsigned> flash_bytes(const std::string& elf) {
 
 }  // namespace
 
+// simavr's own chatter ("Loaded N .text ...") below warnings is dropped; warnings and errors stay.
+void quiet_logger(avr_t*, const int level, const char* format, va_list ap) {
+    if (level <= LOG_WARNING) std::vfprintf(stderr, format, ap);
+}
+
 int main(int argc, char** argv) {
+    avr_global_logger_set(quiet_logger);
     const std::string elf = argc > 1 ? argv[1] : BENCH_ELF;
     elf_firmware_t fw;
     std::memset(&fw, 0, sizeof fw);
