@@ -25,6 +25,8 @@ ExternalProject_Add(avr_images
   INSTALL_COMMAND "")
 
 add_subdirectory(lib/pscontrol)
+add_subdirectory(lib/psdesign)
+add_subdirectory(simavr_harness)
 add_subdirectory(tools/psctl)
 
 enable_testing()

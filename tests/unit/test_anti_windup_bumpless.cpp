@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "pscontrol/controller.hpp"
-#include "reference_laws.hpp"
+#include "psdesign/reference_laws.hpp"
 
 using namespace pscontrol;
 using psdesign::Limits;

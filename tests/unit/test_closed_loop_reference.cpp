@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "closed_loop.hpp"
+#include "psdesign/closed_loop.hpp"
 #include "pscontrol/controller.hpp"
 
 using namespace psdesign;

@@ -7,8 +7,8 @@
 
 #include "pscontrol/coefficients.hpp"
 #include "pscontrol/controller.hpp"
-#include "reference_laws.hpp"
-#include "ziegler_nichols.hpp"
+#include "psdesign/reference_laws.hpp"
+#include "psdesign/ziegler_nichols.hpp"
 
 using namespace pscontrol;
 

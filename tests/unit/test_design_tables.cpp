@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sampling_design.hpp"
+#include "psdesign/sampling_design.hpp"
 
 using namespace psdesign;
 

@@ -9,9 +9,9 @@
 #include <string>
 #include <nlohmann/json.hpp>
 
-#include "../design/closed_loop.hpp"
-#include "../design/sampling_design.hpp"
-#include "../design/ziegler_nichols.hpp"
+#include "psdesign/closed_loop.hpp"
+#include "psdesign/sampling_design.hpp"
+#include "psdesign/ziegler_nichols.hpp"
 
 namespace psctl {
 namespace {

@@ -1,4 +1,4 @@
-#include "ziegler_nichols.hpp"
+#include "psdesign/ziegler_nichols.hpp"
 
 #include <stdexcept>
 

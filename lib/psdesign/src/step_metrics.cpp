@@ -1,4 +1,4 @@
-#include "step_metrics.hpp"
+#include "psdesign/step_metrics.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "reference_laws.hpp"
+#include "psdesign/reference_laws.hpp"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "sampling_design.hpp"
+#include "psdesign/sampling_design.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -5,7 +5,7 @@
 #include <functional>
 #include <vector>
 
-#include "step_metrics.hpp"
+#include "psdesign/step_metrics.hpp"
 
 namespace psdesign {
 

@@ -1,4 +1,4 @@
-#include "closed_loop.hpp"
+#include "psdesign/closed_loop.hpp"
 
 #include <cmath>
 #include <deque>
@@ -7,7 +7,7 @@
 #include <memory>
 #include <utility>
 
-#include "reference_laws.hpp"
+#include "psdesign/reference_laws.hpp"
 
 namespace psdesign {
 

@@ -1,0 +1,20 @@
+// A plant driven by a piecewise-constant input voltage and read at any instant. Time is in seconds and
+// never goes backwards; between input changes the plant is integrated exactly (no fixed-step solver).
+#pragma once
+
+namespace psdesign {
+
+class Plant {
+public:
+    virtual ~Plant() = default;
+    // From time t on the input is u (volts). t >= every earlier t given to the plant.
+    virtual void set_input(double t, double u) = 0;
+    // The output at time t (volts), advancing the state to t.
+    virtual double output(double t) = 0;
+    // The output at t assuming the present input holds until then, without advancing the state.
+    virtual double predict(double t) const = 0;
+    // Switchable load (only plants that have one react); ohms ignored when off.
+    virtual void set_load(double /*t*/, bool /*on*/, double /*ohms*/) {}
+};
+
+}  // namespace psdesign

@@ -1,0 +1,97 @@
+#include "psdesign/linear_plant.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <unsupported/Eigen/MatrixFunctions>
+
+namespace psdesign {
+
+LinearPlant::LinearPlant(Eigen::MatrixXd a, Eigen::VectorXd b, Eigen::RowVectorXd c, double d, double delay_s)
+    : a_(std::move(a)), b_(std::move(b)), c_(std::move(c)), d_(d), delay_(delay_s) {
+    const auto n = a_.rows();
+    if (n == 0 || a_.cols() != n || b_.size() != n || c_.size() != n)
+        throw std::invalid_argument("LinearPlant: A must be n x n, B n x 1, C 1 x n");
+    if (delay_s < 0) throw std::invalid_argument("LinearPlant: the delay must not be negative");
+    x_ = Eigen::VectorXd::Zero(n);
+}
+
+LinearPlant LinearPlant::first_order(double k, double t) {
+    if (!(t > 0)) throw std::invalid_argument("first_order: T must be positive");
+    Eigen::MatrixXd a(1, 1);
+    a << -1.0 / t;
+    Eigen::VectorXd b(1);
+    b << k / t;
+    Eigen::RowVectorXd c(1);
+    c << 1.0;
+    return LinearPlant(a, b, c);
+}
+
+LinearPlant LinearPlant::fopdt(double k, double l, double t) {
+    LinearPlant p = first_order(k, t);
+    if (l < 0) throw std::invalid_argument("fopdt: L must not be negative");
+    p.delay_ = l;
+    return p;
+}
+
+LinearPlant LinearPlant::second_order(double k, double wn, double zeta) {
+    if (!(wn > 0) || zeta < 0) throw std::invalid_argument("second_order: need wn > 0, zeta >= 0");
+    Eigen::MatrixXd a(2, 2);
+    a << 0.0, 1.0, -wn * wn, -2.0 * zeta * wn;
+    Eigen::VectorXd b(2);
+    b << 0.0, k * wn * wn;
+    Eigen::RowVectorXd c(2);
+    c << 1.0, 0.0;
+    return LinearPlant(a, b, c);
+}
+
+const LinearPlant::Step& LinearPlant::step_for(double h) const {
+    const long long key = std::llround(h * 1e9);
+    auto it = cache_.find(key);
+    if (it != cache_.end()) return it->second;
+    if (cache_.size() > 4096) cache_.clear();  // trace steps and PWM intervals repeat; this is rare
+    const auto n = a_.rows();
+    Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n + 1, n + 1);
+    m.topLeftCorner(n, n) = a_ * h;
+    m.topRightCorner(n, 1) = b_ * h;
+    const Eigen::MatrixXd e = m.exp();
+    return cache_.emplace(key, Step{e.topLeftCorner(n, n), e.topRightCorner(n, 1)}).first->second;
+}
+
+void LinearPlant::advance_to(double t) {
+    while (t > t_) {
+        const double next = pending_.empty() ? t : std::min(t, pending_.front().first);
+        if (next > t_) {
+            const Step& s = step_for(next - t_);
+            x_ = s.first * x_ + s.second * u_now_;
+            t_ = next;
+        }
+        while (!pending_.empty() && pending_.front().first <= t_) {
+            u_now_ = pending_.front().second;
+            pending_.pop_front();
+        }
+    }
+}
+
+void LinearPlant::set_input(double t, double u) {
+    advance_to(t);
+    if (delay_ > 0) {
+        pending_.emplace_back(t + delay_, u);
+    } else {
+        u_now_ = u;
+    }
+}
+
+double LinearPlant::output(double t) {
+    advance_to(t);
+    return (c_ * x_)(0) + d_ * u_now_;
+}
+
+double LinearPlant::predict(double t) const {
+    if (t <= t_) return (c_ * x_)(0) + d_ * u_now_;
+    // The prediction ignores a delayed input falling due before t (at most one ADC sampling delay).
+    const Step& s = step_for(t - t_);
+    const Eigen::VectorXd x = s.first * x_ + s.second * u_now_;
+    return (c_ * x)(0) + d_ * u_now_;
+}
+
+}  // namespace psdesign

@@ -1,0 +1,47 @@
+// Running a scenario on the simulated board, and what comes out of it: the metrics per setpoint step
+// and per load event (docs/simulation.md defines each column), the CSV trace and the gnuplot PNG.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "psdesign/step_metrics.hpp"
+#include "pssim/board.hpp"
+#include "pssim/scenario.hpp"
+
+namespace pssim {
+
+struct StepResult {
+    double t_s, from_V, to_V;
+    psdesign::StepMetrics m;  // overshoot_pct, rise_s, settling_2pct_s, settling_1pct_s, ss_error, ripple
+};
+
+struct LoadResult {
+    double t_s;
+    bool on;
+    double ohms;
+    double max_deviation_mV;  // largest |y - w| after the event, until the next event
+    double band_mV;           // 1 % of the last setpoint step (30 mV for the 3 V steps), 30 mV if none
+    double recovery_s;        // from the event until |y - w| stays within the band; -1 never
+};
+
+struct RunResult {
+    std::vector<StepResult> steps;
+    std::vector<LoadResult> loads;
+    double end_s = 0;
+    bool avr_stopped = false;     // crashed or `cli; sleep`
+    std::string strict_failure;   // set when --strict stopped the run
+};
+
+// Runs the events in time order (each applied when the simulation reaches its time). Setpoint steps
+// are the "uart set w <V>" events.
+RunResult run_scenario(Board& board, const Scenario& sc, double duration_s);
+
+void compute_metrics(const Scenario& sc, const std::vector<TraceRow>& trace, RunResult& r);
+
+void write_csv(const std::string& path, const std::vector<TraceRow>& trace);
+std::string metrics_table(const RunResult& r);
+std::string metrics_json(const RunResult& r, const std::string& scenario, const Board& board);
+// w, y and u against time, in the style of the paper's figures (runs gnuplot).
+void write_plot(const std::string& png, const std::vector<TraceRow>& trace, const std::string& title);
+
+}  // namespace pssim

@@ -1,0 +1,117 @@
+// The simulated ATmega88: libsimavr 1.6 with its known defects handled once, here (see
+// docs/simulation.md and ../shared/docs/simavr-1.6-notes.md):
+//  - 8 MHz, AVCC = AREF = 5.000 V and LOG_WARNING set explicitly (simavr defaults: 1 MHz, 3.3 V, silent);
+//  - no wall-clock sleep throttle and no UART poll-sleep in batch runs; real-time pacing only on request;
+//  - the bootloader's start address as reset vector (fuses are not applied);
+//  - a real power-on: PORF set, SRAM filled with a pattern; external reset sets EXTRF;
+//  - the stack pointer watched against the end of .bss (simavr does not detect an overflow), with the
+//    high-water mark read from the painted SRAM.
+// Parts (PWM output, ADC feed, UART, EEPROM file, plants) attach to it through IRQs and cycle timers.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+struct avr_t;
+
+namespace pssim {
+
+// Bad input from the user (missing or corrupt image, unreadable file): pssim exits with status 2.
+class InputError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+enum class ResetKind { power_on, external, watchdog };
+
+struct StackReport {
+    uint16_t bss_end = 0;       // first free SRAM byte after .data/.bss (data-space address)
+    uint16_t ramend = 0x4FF;
+    uint16_t lowest_sp = 0;     // the lowest SP seen by the periodic watch
+    uint16_t high_water = 0;    // lowest SRAM address the stack wrote to (from the paint)
+    int free_bytes() const { return int(high_water) - int(bss_end); }
+    bool overflowed = false;
+};
+
+class Simulator {
+public:
+    static constexpr uint8_t kSramPattern = 0xA5;
+
+    explicit Simulator(uint32_t frequency_hz = 8000000);
+    ~Simulator();
+    Simulator(const Simulator&) = delete;
+    Simulator& operator=(const Simulator&) = delete;
+
+    // Images: ELF (by its magic) or Intel HEX. The application first, then the bootloader, whose lowest
+    // address becomes the reset vector (BOOTRST). Throws InputError with the file name on failure.
+    void load_application(const std::string& path);
+    void load_bootloader(const std::string& path);
+    bool has_bootloader() const { return boot_address_ != 0; }
+    uint32_t boot_address() const { return boot_address_; }
+
+    // Power-on reset: I/O cleared, SRAM painted, MCUSR = PORF, PC = reset vector. Call before running.
+    void power_on();
+    // External reset (the reset button): MCUSR = EXTRF, SRAM kept.
+    void external_reset();
+
+    // Runs until the simulated time (s) / for a duration; returns false if the AVR stopped
+    // (crashed or `cli; sleep`).
+    bool run_until(double t_s);
+    bool run_for(double seconds) { return run_until(time() + seconds); }
+    bool run_until_cycle(uint64_t cycle);
+    // Stop request from a callback (e.g. scenario end); run_* returns true at the next chunk.
+    void request_stop() { stop_requested_ = true; }
+
+    uint64_t cycles() const;
+    double time() const;
+    double cycles_to_seconds(uint64_t c) const { return double(c) / frequency_; }
+    uint64_t seconds_to_cycles(double s) const { return uint64_t(s * frequency_ + 0.5); }
+    uint32_t frequency() const { return frequency_; }
+
+    // Real-time pacing for interactive clients: simulated time follows wall time x speed (0 = off).
+    void set_realtime(double speed) { realtime_speed_ = speed; }
+
+    // Calls fn every `period` cycles (first call after one period) until it returns false.
+    void every(uint64_t period, std::function<bool(uint64_t cycle)> fn);
+    // Calls fn once at an absolute cycle (>= now).
+    void at_cycle(uint64_t cycle, std::function<void()> fn);
+
+    StackReport stack_report() const;
+    std::string state_name() const;
+    bool stopped() const;
+    // Problems found at start-up or during the run (unsupported timer modes, stack overflow, ...).
+    const std::vector<std::string>& warnings() const { return warnings_; }
+    void warn(const std::string& w);
+
+    avr_t* avr() { return avr_; }
+    const avr_t* avr() const { return avr_; }
+    uint8_t data(uint16_t addr) const;
+    uint16_t symbol(const std::string& name) const;  // data/flash address of an ELF symbol, 0 if none
+
+private:
+    struct Timer;
+    struct ResetHook;
+    void load_image(const std::string& path, bool bootloader);
+    void pace();
+    void watch_stack();
+
+    avr_t* avr_ = nullptr;
+    uint32_t frequency_;
+    uint32_t boot_address_ = 0;
+    uint16_t bss_end_ = 0;
+    uint16_t lowest_sp_ = 0xFFFF;
+    bool overflow_reported_ = false;
+    bool stop_requested_ = false;
+    double realtime_speed_ = 0;
+    double wall_start_ = -1;
+    uint64_t cycle_start_ = 0;
+    std::vector<std::unique_ptr<Timer>> timers_;
+    std::unique_ptr<ResetHook> hook_;
+    std::vector<std::pair<std::string, uint32_t>> symbols_;
+    std::vector<std::string> warnings_;
+};
+
+}  // namespace pssim

@@ -1,0 +1,215 @@
+#include "pssim/runner.hpp"
+
+#include <simavr/avr_ioport.h>
+#include <simavr/sim_avr.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <unistd.h>
+
+namespace pssim {
+
+namespace {
+
+bool setpoint_of(const Event& e, double& volts) {
+    if (e.kind != Event::Kind::uart) return false;
+    std::istringstream s(e.text);
+    std::string set, name;
+    double v;
+    if (!(s >> set >> name >> v) || set != "set" || name != "w") return false;
+    volts = v;
+    return true;
+}
+
+double y_at(const std::vector<TraceRow>& tr, double t) {
+    double y = tr.empty() ? 0.0 : tr.front().y_V;
+    for (const auto& r : tr) {
+        if (r.t_s > t) break;
+        y = r.y_V;
+    }
+    return y;
+}
+
+void press_button(Board& b, int n, bool pressed) {
+    // MiniMEXLE buttons pull PC0..PC3 low when pressed
+    avr_raise_irq(avr_io_getirq(b.sim().avr(), AVR_IOCTL_IOPORT_GETIRQ('C'), n), pressed ? 0 : 1);
+}
+
+}  // namespace
+
+RunResult run_scenario(Board& board, const Scenario& sc, double duration_s) {
+    RunResult r;
+    const double end = std::min(duration_s > 0 ? duration_s : sc.end_time(), sc.end_time());
+    auto run_to = [&](double t) {
+        if (!board.run_until(t)) {
+            r.avr_stopped = true;
+            return false;
+        }
+        if (!board.pwm().strict_failure().empty()) {
+            r.strict_failure = board.pwm().strict_failure();
+            return false;
+        }
+        return true;
+    };
+    for (const Event& e : sc.events) {
+        if (e.t > end) break;
+        if (!run_to(e.t)) break;
+        switch (e.kind) {
+            case Event::Kind::uart: board.uart().send_line(e.text, e.t); break;
+            case Event::Kind::load_on: board.set_load(true, e.value); break;
+            case Event::Kind::load_off: board.set_load(false, 0); break;
+            case Event::Kind::adc: board.adc().set_constant(uint8_t(e.channel), e.value); break;
+            case Event::Kind::button_press: press_button(board, e.channel, true); break;
+            case Event::Kind::button_release: press_button(board, e.channel, false); break;
+            case Event::Kind::power_cycle: board.power_cycle(); break;
+            case Event::Kind::reset: board.sim().external_reset(); break;
+            case Event::Kind::end: break;
+        }
+        if (e.kind == Event::Kind::end) break;
+    }
+    if (!r.avr_stopped && r.strict_failure.empty()) run_to(end);
+    r.end_s = board.sim().time();
+    compute_metrics(sc, board.trace(), r);
+    return r;
+}
+
+void compute_metrics(const Scenario& sc, const std::vector<TraceRow>& trace, RunResult& r) {
+    std::vector<psdesign::Sample> samples;
+    samples.reserve(trace.size());
+    for (const auto& t : trace) samples.push_back({t.t_s, t.y_V});
+    const double end = trace.empty() ? 0.0 : trace.back().t_s + 1e-9;
+    // event times bound each window
+    std::vector<double> bounds;
+    for (const auto& e : sc.events) {
+        double v;
+        if (setpoint_of(e, v) || e.kind == Event::Kind::load_on || e.kind == Event::Kind::load_off) bounds.push_back(e.t);
+    }
+    auto next_bound = [&](double t) {
+        for (double b : bounds)
+            if (b > t + 1e-12) return std::min(b, end);
+        return end;
+    };
+    double w = 0.0, last_step = 0.0;
+    for (const auto& e : sc.events) {
+        double v;
+        if (e.t > end) break;
+        if (setpoint_of(e, v)) {
+            StepResult s{e.t, w, v, {}};
+            const double y0 = y_at(trace, e.t);
+            s.from_V = y0;
+            s.m = psdesign::step_metrics(samples, e.t, next_bound(e.t), y0, v);
+            last_step = std::fabs(v - y0);
+            w = v;
+            r.steps.push_back(s);
+        } else if (e.kind == Event::Kind::load_on || e.kind == Event::Kind::load_off) {
+            LoadResult l{e.t, e.kind == Event::Kind::load_on, e.value, 0, 0, -1};
+            l.band_mV = last_step > 0 ? 10.0 * last_step : 30.0;
+            const double t_end = next_bound(e.t);
+            double last_outside = e.t;
+            for (const auto& p : samples) {
+                if (p.t < e.t || p.t >= t_end) continue;
+                const double dev = std::fabs(p.y - w) * 1000.0;
+                l.max_deviation_mV = std::max(l.max_deviation_mV, dev);
+                if (dev > l.band_mV) last_outside = p.t;
+            }
+            l.recovery_s = (last_outside >= t_end - 0.0015) ? -1 : last_outside - e.t;
+            r.loads.push_back(l);
+        }
+    }
+}
+
+void write_csv(const std::string& path, const std::vector<TraceRow>& trace) {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (!f) throw InputError(path + ": cannot write the CSV file");
+    std::fprintf(f, "t_s,y_V,u_V,adc,load,w_V,m_V\n");
+    for (const auto& r : trace) {
+        std::fprintf(f, "%.6f,%.6f,%.6f,%u,%d,", r.t_s, r.y_V, r.u_V, r.adc, r.load ? 1 : 0);
+        if (std::isnan(r.w_V)) std::fputs(",", f); else std::fprintf(f, "%.4f,", r.w_V);
+        if (std::isnan(r.m_V)) std::fputs("\n", f); else std::fprintf(f, "%.4f\n", r.m_V);
+    }
+    std::fclose(f);
+}
+
+std::string metrics_table(const RunResult& r) {
+    std::ostringstream o;
+    char buf[256];
+    o << "setpoint steps:\n";
+    o << "    t [s]  from -> to [V]  overshoot   rise 10-90  settle 2%  settle 1%  ss error  ripple\n";
+    for (const auto& s : r.steps) {
+        std::snprintf(buf, sizeof buf, "  %7.3f  %5.3f -> %5.3f  %8.2f%%  %9.3f s %8.3f s %8.3f s %6.1f mV %5.1f mV\n", s.t_s,
+                      s.from_V, s.to_V, s.m.overshoot_pct, s.m.rise_s, s.m.settling_2pct_s, s.m.settling_1pct_s,
+                      s.m.ss_error * 1000.0, s.m.ripple * 1000.0);
+        o << buf;
+    }
+    if (!r.loads.empty()) {
+        o << "load events:\n    t [s]  load        max deviation  band     recovery\n";
+        for (const auto& l : r.loads) {
+            std::snprintf(buf, sizeof buf, "  %7.3f  %-10s  %9.1f mV  %5.1f mV  %7.3f s\n", l.t_s,
+                          l.on ? (std::to_string(int(l.ohms)) + " ohm").c_str() : "off", l.max_deviation_mV, l.band_mV,
+                          l.recovery_s);
+            o << buf;
+        }
+    }
+    return o.str();
+}
+
+std::string metrics_json(const RunResult& r, const std::string& scenario, const Board& board) {
+    nlohmann::ordered_json j;
+    j["scenario"] = scenario;
+    j["end_s"] = r.end_s;
+    j["steps"] = nlohmann::ordered_json::array();
+    for (const auto& s : r.steps)
+        j["steps"].push_back({{"t_s", s.t_s},
+                              {"from_V", s.from_V},
+                              {"to_V", s.to_V},
+                              {"overshoot_pct", s.m.overshoot_pct},
+                              {"rise_s", s.m.rise_s},
+                              {"settling_2pct_s", s.m.settling_2pct_s},
+                              {"settling_1pct_s", s.m.settling_1pct_s},
+                              {"ss_error_mV", s.m.ss_error * 1000.0},
+                              {"ripple_mV", s.m.ripple * 1000.0}});
+    j["loads"] = nlohmann::ordered_json::array();
+    for (const auto& l : r.loads)
+        j["loads"].push_back({{"t_s", l.t_s},
+                              {"on", l.on},
+                              {"ohms", l.ohms},
+                              {"max_deviation_mV", l.max_deviation_mV},
+                              {"band_mV", l.band_mV},
+                              {"recovery_s", l.recovery_s}});
+    Board& b = const_cast<Board&>(board);
+    const StackReport st = b.sim().stack_report();
+    j["stack"] = {{"bss_end", st.bss_end}, {"high_water", st.high_water}, {"free_bytes", st.free_bytes()},
+                  {"overflow", st.overflowed}};
+    j["cycles"] = b.sim().cycles();
+    j["avr_stopped"] = r.avr_stopped;
+    j["warnings"] = b.sim().warnings();
+    return j.dump(2);
+}
+
+void write_plot(const std::string& png, const std::vector<TraceRow>& trace, const std::string& title) {
+    char tmpl[] = "/tmp/pssim-plot-XXXXXX";
+    const int fd = mkstemp(tmpl);
+    if (fd < 0) throw std::runtime_error("cannot create a temporary file for gnuplot");
+    close(fd);
+    write_csv(tmpl, trace);
+    const std::string script =
+        "set terminal pngcairo size 1000,560 noenhanced font ',10'\n"
+        "set output '" + png + "'\n"
+        "set datafile separator ','\nset key autotitle columnhead\nset key top right\nset grid\n"
+        "set title '" + title + "'\nset xlabel 't [s]'\nset ylabel 'V'\nset yrange [-0.1:5.2]\n"
+        "plot '" + std::string(tmpl) + "' using 1:6 with lines dt 2 lw 2 lc 'black' title 'w (setpoint)', "
+        "'' using 1:3 with lines lc rgb '#a0c0ff' title 'u (mean PWM voltage)', "
+        "'' using 1:2 with lines lw 2 lc 'red' title 'y (capacitor voltage)'\n";
+    std::FILE* g = popen("gnuplot", "w");
+    if (!g) throw std::runtime_error("gnuplot not found (apt-get install gnuplot-nox)");
+    std::fputs(script.c_str(), g);
+    const int rc = pclose(g);
+    std::remove(tmpl);
+    if (rc != 0) throw std::runtime_error("gnuplot failed writing " + png);
+}
+
+}  // namespace pssim

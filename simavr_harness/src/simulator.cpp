@@ -1,0 +1,326 @@
+#include "pssim/simulator.hpp"
+
+#include <simavr/avr_uart.h>
+#include <simavr/sim_avr.h>
+#include <simavr/sim_elf.h>
+#include <simavr/sim_hex.h>
+#include <simavr/sim_io.h>
+#include <simavr/sim_cycle_timers.h>
+
+#include <fcntl.h>
+#include <gelf.h>
+#include <libelf.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <thread>
+
+namespace pssim {
+
+namespace {
+
+constexpr uint16_t kMcusr = 0x54;
+constexpr uint16_t kSramStart = 0x100, kRamEnd = 0x4FF;
+constexpr uint16_t kSpl = 0x5D, kSph = 0x5E;
+
+// simavr's messages: warnings and errors to stderr (the default level hides them), chatter dropped.
+void logger(avr_t*, const int level, const char* format, va_list ap) {
+    if (level > LOG_WARNING) return;
+    std::fputs("simavr: ", stderr);
+    std::vfprintf(stderr, format, ap);
+}
+
+void no_sleep(avr_t*, avr_cycle_count_t) {}  // sleeping is fast-forwarded, never throttled
+
+double wall_seconds() {
+    using namespace std::chrono;
+    return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+bool is_elf(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) throw InputError(path + ": cannot open");
+    char m[4] = {};
+    f.read(m, 4);
+    return f.gcount() == 4 && std::memcmp(m, "\x7f" "ELF", 4) == 0;
+}
+
+// The value of a symbol in an ELF file (simavr's own list keeps only code symbols); 0 if absent.
+uint32_t elf_symbol(const std::string& path, const char* name) {
+    if (elf_version(EV_CURRENT) == EV_NONE) return 0;
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    if (fd < 0) return 0;
+    uint32_t value = 0;
+    if (Elf* e = elf_begin(fd, ELF_C_READ, nullptr)) {
+        for (Elf_Scn* scn = nullptr; (scn = elf_nextscn(e, scn)) != nullptr && !value;) {
+            GElf_Shdr sh;
+            if (!gelf_getshdr(scn, &sh) || sh.sh_type != SHT_SYMTAB) continue;
+            Elf_Data* d = elf_getdata(scn, nullptr);
+            const size_t n = sh.sh_entsize ? sh.sh_size / sh.sh_entsize : 0;
+            for (size_t i = 0; i < n; ++i) {
+                GElf_Sym sym;
+                if (!gelf_getsym(d, int(i), &sym)) continue;
+                const char* nm = elf_strptr(e, sh.sh_link, sym.st_name);
+                if (nm && std::strcmp(nm, name) == 0) {
+                    value = uint32_t(sym.st_value);
+                    break;
+                }
+            }
+        }
+        elf_end(e);
+    }
+    ::close(fd);
+    return value;
+}
+
+}  // namespace
+
+// A periodic or one-shot callback on simavr's cycle timers; re-armed after every reset (simavr
+// drops its cycle timers in avr_reset, including the watchdog's).
+struct Simulator::Timer {
+    Simulator* sim;
+    uint64_t period;  // 0 = one-shot
+    uint64_t next;    // absolute cycle
+    std::function<bool(uint64_t)> fn;
+    bool alive = true;
+
+    static avr_cycle_count_t fire(avr_t* avr, avr_cycle_count_t when, void* param) {
+        auto* t = static_cast<Timer*>(param);
+        if (!t->alive) return 0;
+        const bool again = t->fn(when) && t->period;
+        if (!again) {
+            t->alive = false;
+            return 0;
+        }
+        t->next = when + t->period;
+        (void)avr;
+        return t->next;
+    }
+    void arm() {
+        if (!alive) return;
+        avr_t* avr = sim->avr_;
+        avr_cycle_timer_cancel(avr, fire, this);
+        const uint64_t now = avr->cycle;
+        if (next <= now) next = now + 1;
+        avr_cycle_timer_register(avr, next - now, fire, this);
+    }
+};
+
+// An I/O module of our own whose reset() simavr calls inside every avr_reset (power-on, external,
+// watchdog): the place to re-arm our cycle timers and re-apply the UART flags.
+struct Simulator::ResetHook {
+    avr_io_t io;  // first member: simavr hands back &io
+    Simulator* sim;
+    static void on_reset(avr_io_t* io) {
+        Simulator* s = reinterpret_cast<ResetHook*>(io)->sim;
+        uint32_t f = 0;
+        avr_ioctl(s->avr_, AVR_IOCTL_UART_SET_FLAGS('0'), &f);
+        for (auto& t : s->timers_) t->arm();
+    }
+};
+
+Simulator::Simulator(uint32_t frequency_hz) : frequency_(frequency_hz) {
+    avr_global_logger_set(logger);
+    avr_ = avr_make_mcu_by_name("atmega88");
+    if (!avr_) throw std::runtime_error("libsimavr has no atmega88 core");
+    avr_init(avr_);
+    avr_->frequency = frequency_;
+    avr_->vcc = avr_->avcc = avr_->aref = 5000;  // mV; simavr would silently use 3.3 V
+    avr_->log = LOG_WARNING;
+    avr_->sleep = no_sleep;
+    uint32_t flags = 0;  // no POLL_SLEEP (2000x slower polling), no STDIO echo
+    avr_ioctl(avr_, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
+
+    hook_ = std::make_unique<ResetHook>();
+    std::memset(&hook_->io, 0, sizeof hook_->io);
+    hook_->io.kind = "pssim-reset-hook";
+    hook_->io.reset = ResetHook::on_reset;
+    hook_->sim = this;
+    avr_register_io(avr_, &hook_->io);
+    every(1000, [this](uint64_t) {
+        watch_stack();
+        return true;
+    });
+}
+
+Simulator::~Simulator() {
+    for (auto& t : timers_) t->alive = false;
+    avr_terminate(avr_);  // frees the AVR; our hook's io has no dealloc, so it is ours to free
+}
+
+void Simulator::load_image(const std::string& path, bool bootloader) {
+    if (is_elf(path)) {
+        auto fw = std::make_unique<elf_firmware_t>();
+        std::memset(fw.get(), 0, sizeof *fw);
+        if (elf_read_firmware(path.c_str(), fw.get()) != 0 || fw->flashsize == 0)
+            throw InputError(path + ": not a readable AVR ELF image");
+        if (bootloader && fw->flashbase == 0)
+            throw InputError(path + ": bootloader ELF loads at 0 (no __vectors symbol in the boot section); "
+                                    "give the .hex instead");
+        if (fw->flashbase + fw->flashsize > 8192) throw InputError(path + ": image larger than the ATmega88's 8 KB");
+        avr_load_firmware(avr_, fw.get());
+        avr_->frequency = frequency_;  // an .mmcu section must not change the clock we run at
+        avr_->vcc = avr_->avcc = avr_->aref = 5000;
+        if (bootloader) boot_address_ = fw->flashbase;
+#if ELF_SYMBOLS
+        for (uint32_t i = 0; i < fw->symbolcount; ++i)
+            if (fw->symbol[i]) symbols_.emplace_back(fw->symbol[i]->symbol, fw->symbol[i]->addr);
+#endif
+        if (!bootloader) {
+            // the stack may grow down to _end, the end of .data, .bss and .noinit
+            const uint32_t end = elf_symbol(path, "_end");
+            bss_end_ = end ? uint16_t(end & 0xFFFF) : uint16_t(kSramStart + fw->datasize + fw->bsssize);
+        }
+        return;
+    }
+    ihex_chunk_p chunks = nullptr;
+    const int n = read_ihex_chunks(path.c_str(), &chunks);
+    if (n <= 0) throw InputError(path + ": neither an ELF nor a valid Intel HEX file");
+    uint32_t lowest = 0xFFFFFFFF;
+    for (int i = 0; i < n; ++i) {
+        if (chunks[i].baseaddr >= 0x810000) continue;  // EEPROM records are ignored here
+        if (chunks[i].baseaddr + chunks[i].size > 8192) {
+            std::free(chunks[i].data);
+            throw InputError(path + ": data beyond the ATmega88's 8 KB flash");
+        }
+        avr_loadcode(avr_, chunks[i].data, chunks[i].size, chunks[i].baseaddr);
+        lowest = std::min(lowest, chunks[i].baseaddr);
+    }
+    for (int i = 0; i < n; ++i) std::free(chunks[i].data);
+    std::free(chunks);
+    if (lowest == 0xFFFFFFFF) throw InputError(path + ": no flash data");
+    if (bootloader) {
+        if (lowest == 0) throw InputError(path + ": bootloader image starts at 0, not in the boot section");
+        boot_address_ = lowest;
+    }
+}
+
+void Simulator::load_application(const std::string& path) { load_image(path, false); }
+void Simulator::load_bootloader(const std::string& path) { load_image(path, true); }
+
+uint16_t Simulator::symbol(const std::string& name) const {
+    for (const auto& s : symbols_)
+        if (s.first == name) return uint16_t(s.second & 0xFFFF);
+    return 0;
+}
+
+void Simulator::power_on() {
+    avr_reset(avr_);
+    for (uint16_t a = kSramStart; a <= kRamEnd; ++a) avr_->data[a] = kSramPattern;
+    avr_->data[kMcusr] = 0x01;  // PORF
+    avr_->reset_pc = boot_address_;
+    avr_->pc = boot_address_;
+    lowest_sp_ = 0xFFFF;
+}
+
+void Simulator::external_reset() {
+    avr_reset(avr_);
+    avr_->data[kMcusr] = 0x02;  // EXTRF
+    avr_->reset_pc = boot_address_;
+    avr_->pc = boot_address_;
+}
+
+uint64_t Simulator::cycles() const { return avr_->cycle; }
+double Simulator::time() const { return cycles_to_seconds(avr_->cycle); }
+uint8_t Simulator::data(uint16_t addr) const { return avr_->data[addr]; }
+
+bool Simulator::stopped() const { return avr_->state == cpu_Done || avr_->state == cpu_Crashed; }
+
+std::string Simulator::state_name() const {
+    switch (avr_->state) {
+        case cpu_Done: return "done (cli; sleep or end of program)";
+        case cpu_Crashed: return "crashed";
+        case cpu_Sleeping: return "sleeping";
+        default: return "running";
+    }
+}
+
+void Simulator::warn(const std::string& w) {
+    for (const auto& x : warnings_)
+        if (x == w) return;
+    warnings_.push_back(w);
+    std::fprintf(stderr, "pssim: warning: %s\n", w.c_str());
+}
+
+void Simulator::every(uint64_t period, std::function<bool(uint64_t)> fn) {
+    auto t = std::make_unique<Timer>();
+    t->sim = this;
+    t->period = period;
+    t->next = avr_->cycle + period;
+    t->fn = std::move(fn);
+    t->arm();
+    timers_.push_back(std::move(t));
+}
+
+void Simulator::at_cycle(uint64_t cycle, std::function<void()> fn) {
+    auto t = std::make_unique<Timer>();
+    t->sim = this;
+    t->period = 0;
+    t->next = cycle;
+    t->fn = [fn = std::move(fn)](uint64_t) {
+        fn();
+        return false;
+    };
+    t->arm();
+    timers_.push_back(std::move(t));
+}
+
+void Simulator::watch_stack() {
+    const uint16_t sp = uint16_t(avr_->data[kSpl] | (avr_->data[kSph] << 8));
+    if (sp >= kSramStart && sp < lowest_sp_) lowest_sp_ = sp;
+    if (bss_end_ && sp >= kSramStart && sp < bss_end_ && !overflow_reported_) {
+        overflow_reported_ = true;
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "stack overflow: SP = 0x%03x below the end of .bss 0x%03x at %.6f s", sp,
+                      bss_end_, time());
+        warn(buf);
+    }
+}
+
+StackReport Simulator::stack_report() const {
+    StackReport r;
+    r.bss_end = bss_end_;
+    r.lowest_sp = lowest_sp_;
+    r.overflowed = overflow_reported_;
+    uint16_t a = bss_end_ ? bss_end_ : kSramStart;
+    while (a <= kRamEnd && avr_->data[a] == kSramPattern) ++a;
+    r.high_water = a;
+    return r;
+}
+
+void Simulator::pace() {
+    if (realtime_speed_ <= 0) return;
+    if (wall_start_ < 0) {
+        wall_start_ = wall_seconds();
+        cycle_start_ = avr_->cycle;
+    }
+    const double sim_elapsed = cycles_to_seconds(avr_->cycle - cycle_start_) / realtime_speed_;
+    const double ahead = sim_elapsed - (wall_seconds() - wall_start_);
+    if (ahead > 0.002) std::this_thread::sleep_for(std::chrono::duration<double>(ahead));
+}
+
+bool Simulator::run_until_cycle(uint64_t cycle) {
+    stop_requested_ = false;
+    uint64_t since_pace = 0;
+    while (avr_->cycle < cycle && !stop_requested_) {
+        const uint64_t left = cycle - avr_->cycle;
+        avr_->run_cycle_limit = left < 1000 ? left : 1000;
+        const uint64_t before = avr_->cycle;
+        const int state = avr_run(avr_);
+        if (state == cpu_Done || state == cpu_Crashed) return false;
+        since_pace += avr_->cycle - before;
+        if (realtime_speed_ > 0 && since_pace > frequency_ / 1000) {
+            pace();
+            since_pace = 0;
+        }
+    }
+    return true;
+}
+
+bool Simulator::run_until(double t_s) { return run_until_cycle(seconds_to_cycles(t_s)); }
+
+}  // namespace pssim

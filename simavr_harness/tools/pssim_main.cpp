@@ -1,0 +1,253 @@
+// pssim: run the pscontrol firmware in simavr with the RC plant (or another model) on the PWM pin.
+// See docs/simulation.md. Exit status: 0 done, 1 the AVR crashed or --strict stopped the run, 2 bad input.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <unistd.h>
+
+#include "psdesign/linear_plant.hpp"
+#include "psdesign/rc_plant.hpp"
+#include "pssim/board.hpp"
+#include "pssim/runner.hpp"
+#include "pssim/scenario.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+
+std::string exe_dir() {
+    char buf[4096];
+    const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+    if (n <= 0) return ".";
+    std::string p(buf, size_t(n));
+    return p.substr(0, p.find_last_of('/'));
+}
+
+bool exists(const std::string& p) { return access(p.c_str(), R_OK) == 0; }
+
+std::unique_ptr<psdesign::Plant> make_plant(const std::string& spec) {
+    // rc | first:K,T | fopdt:K,L,T | second:K,wn,zeta
+    const auto colon = spec.find(':');
+    const std::string kind = spec.substr(0, colon);
+    std::vector<double> a;
+    if (colon != std::string::npos) {
+        std::stringstream ss(spec.substr(colon + 1));
+        for (std::string x; std::getline(ss, x, ',');) {
+            char* end = nullptr;
+            const double v = std::strtod(x.c_str(), &end);
+            if (x.empty() || *end) throw pssim::InputError("--plant " + spec + ": '" + x + "' is not a number");
+            a.push_back(v);
+        }
+    }
+    auto need = [&](size_t n) {
+        if (a.size() != n) throw pssim::InputError("--plant " + spec + ": " + kind + " takes " + std::to_string(n) + " numbers");
+    };
+    try {
+        if (kind == "rc") {
+            need(0);
+            return std::make_unique<psdesign::RcPlant>();
+        }
+        if (kind == "first") {
+            need(2);
+            return std::make_unique<psdesign::LinearPlant>(psdesign::LinearPlant::first_order(a[0], a[1]));
+        }
+        if (kind == "fopdt") {
+            need(3);
+            return std::make_unique<psdesign::LinearPlant>(psdesign::LinearPlant::fopdt(a[0], a[1], a[2]));
+        }
+        if (kind == "second") {
+            need(3);
+            return std::make_unique<psdesign::LinearPlant>(psdesign::LinearPlant::second_order(a[0], a[1], a[2]));
+        }
+    } catch (const std::invalid_argument& e) {
+        throw pssim::InputError("--plant " + spec + ": " + e.what());
+    }
+    throw pssim::InputError("--plant " + spec + ": unknown model (rc, first:K,T, fopdt:K,L,T, second:K,wn,zeta)");
+}
+
+// Sends "set NAME VALUE" for each --set and waits for the firmware's answers; err -> InputError.
+void apply_settings(pssim::Board& b, const std::vector<std::pair<std::string, std::string>>& sets) {
+    if (sets.empty()) return;
+    auto replies = std::make_shared<std::vector<std::string>>();
+    b.uart().on_line([replies](double, const std::string& line) {
+        if (line.rfind("ok", 0) == 0 || line.rfind("err", 0) == 0) replies->push_back(line);
+    });
+    b.run_until(0.01);  // past the boot banner
+    const size_t before = replies->size();
+    double t = b.sim().time();
+    for (const auto& s : sets) b.uart().send_line("set " + s.first + " " + s.second, t);
+    const double deadline = t + 1.0;
+    while (replies->size() < before + sets.size() && b.sim().time() < deadline)
+        if (!b.sim().run_for(0.005)) break;
+    if (replies->size() < before + sets.size())
+        throw pssim::InputError("--set: the firmware did not answer (is it the pscontrol firmware?)");
+    for (size_t i = 0; i < sets.size(); ++i) {
+        const std::string& r = (*replies)[before + i];
+        if (r.rfind("err", 0) == 0)
+            throw pssim::InputError("--set " + sets[i].first + "=" + sets[i].second + ": the firmware answered '" + r + "'");
+    }
+}
+
+pssim::Scenario without_settings(pssim::Scenario sc, const std::set<std::string>& names) {
+    std::vector<pssim::Event> kept;
+    for (const auto& e : sc.events) {
+        if (e.kind == pssim::Event::Kind::uart) {
+            std::istringstream s(e.text);
+            std::string set, name;
+            if ((s >> set >> name) && set == "set" && names.count(name)) continue;  // --set overrides it
+        }
+        kept.push_back(e);
+    }
+    sc.events = kept;
+    return sc;
+}
+
+struct Options {
+    std::string firmware, bootloader, scenario = "fig12", eeprom, csv, json, vcd, plot, pty, plant = "rc";
+    std::vector<std::string> sets;
+    double duration = -1, speed = 1.0, dt = 0.001;
+    bool strict = false, bench = false, verbose = false;
+};
+
+double run_bare(const Options& o, uint64_t cycles) {
+    pssim::Simulator sim;
+    if (!o.firmware.empty()) sim.load_application(o.firmware);
+    if (!o.bootloader.empty()) sim.load_bootloader(o.bootloader);
+    sim.power_on();
+    const auto t0 = std::chrono::steady_clock::now();
+    sim.run_until_cycle(cycles);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+int run(const Options& o) {
+    pssim::BoardOptions bo{o.firmware, o.bootloader, o.eeprom, o.strict};
+    pssim::Scenario sc = pssim::is_preset(o.scenario) ? pssim::preset_scenario(o.scenario)
+                                                      : pssim::parse_scenario_file(o.scenario);
+    std::vector<std::pair<std::string, std::string>> sets;
+    std::set<std::string> names;
+    for (const auto& s : o.sets) {
+        const auto eq = s.find('=');
+        if (eq == std::string::npos || eq == 0 || eq + 1 == s.size())
+            throw pssim::InputError("--set " + s + ": expected NAME=VALUE");
+        sets.emplace_back(s.substr(0, eq), s.substr(eq + 1));
+        names.insert(s.substr(0, eq));
+    }
+    sc = without_settings(sc, names);
+
+    pssim::Board board(bo);
+    board.use_plant(make_plant(o.plant));
+    std::unique_ptr<pssim::VcdWriter> vcd;
+    if (!o.vcd.empty()) vcd = std::make_unique<pssim::VcdWriter>(o.vcd);
+    board.enable_trace(o.dt, vcd.get());
+    if (o.verbose)
+        board.uart().on_line([](double t, const std::string& line) { std::fprintf(stderr, "%10.6f  %s\n", t, line.c_str()); });
+    board.start();
+
+    if (!o.pty.empty()) {
+        const std::string name = board.uart().open_pty(o.pty);
+        std::printf("pssim: UART0 on %s (linked from %s), real time x%g%s\n", name.c_str(), o.pty.c_str(), o.speed,
+                    o.duration > 0 ? "" : ", until killed");
+        std::fflush(stdout);
+        board.sim().set_realtime(o.speed);
+        std::signal(SIGINT, [](int) { g_interrupted = 1; });
+        std::signal(SIGTERM, [](int) { g_interrupted = 1; });
+        while (!g_interrupted && (o.duration <= 0 || board.sim().time() < o.duration))
+            if (!board.sim().run_for(0.01)) break;
+        board.save_eeprom();
+        if (!o.csv.empty()) pssim::write_csv(o.csv, board.trace());
+        return board.sim().stopped() ? 1 : 0;
+    }
+
+    const auto t0 = std::chrono::steady_clock::now();
+    apply_settings(board, sets);
+    pssim::RunResult r = pssim::run_scenario(board, sc, o.duration);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    board.save_eeprom();
+
+    if (!o.csv.empty()) pssim::write_csv(o.csv, board.trace());
+    if (!o.plot.empty()) pssim::write_plot(o.plot, board.trace(), "pssim " + o.scenario);
+    if (!o.json.empty()) {
+        std::ofstream j(o.json);
+        if (!j) throw pssim::InputError(o.json + ": cannot write the JSON file");
+        j << pssim::metrics_json(r, o.scenario, board) << "\n";
+    }
+    if (o.bench) {
+        const double bare = run_bare(o, board.sim().cycles());
+        const double sim_s = r.end_s;
+        std::printf("pssim bench (%s, %.2f simulated s, %llu cycles)\n", o.scenario.c_str(), sim_s,
+                    (unsigned long long)board.sim().cycles());
+        std::printf("  harness (plant, ADC, UART, trace): %8.1f simulated s per wall s (%.1fx real time)\n", sim_s / wall,
+                    sim_s / wall);
+        std::printf("  bare libsimavr, same image:        %8.1f simulated s per wall s\n", sim_s / bare);
+        std::printf("  harness overhead:                  %8.1f %%\n", (wall / bare - 1.0) * 100.0);
+    } else {
+        std::fputs(pssim::metrics_table(r).c_str(), stdout);
+        const pssim::StackReport st = board.sim().stack_report();
+        std::printf("stack: %d bytes free at the high-water mark (SRAM 0x%03x..0x%03x used)\n", st.free_bytes(),
+                    st.high_water, st.ramend);
+    }
+    if (!r.strict_failure.empty()) {
+        std::fprintf(stderr, "pssim: --strict: %s\n", r.strict_failure.c_str());
+        return 1;
+    }
+    if (r.avr_stopped) {
+        std::fprintf(stderr, "pssim: the AVR stopped at %.6f s: %s\n", board.sim().time(), board.sim().state_name().c_str());
+        return 1;
+    }
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"pssim - the pscontrol firmware in simavr with the RC plant"};
+    Options o;
+    const std::string fw = exe_dir() + "/../fw/";
+    o.firmware = fw + "pscontrol.elf";
+    if (exists(fw + "psboot.hex")) o.bootloader = fw + "psboot.hex";
+    std::string firmware_opt, bootloader_opt;
+    app.add_option("--firmware", firmware_opt, "application image (ELF or HEX), or 'none' [build/fw/pscontrol.elf]");
+    app.add_option("--bootloader", bootloader_opt, "bootloader image (ELF or HEX) [build/fw/psboot.hex if built]");
+    app.add_option("--scenario", o.scenario, "scenario file or preset (fig12, fig13)")->capture_default_str();
+    app.add_option("--set", o.sets, "NAME=VALUE firmware parameter set through its command protocol (repeatable)");
+    app.add_option("--duration", o.duration, "simulated seconds (default: the scenario's end)");
+    app.add_option("--eeprom", o.eeprom, "EEPROM file: loaded at start, saved at power cycles and at the end");
+    app.add_option("--csv", o.csv, "trace: t_s,y_V,u_V,adc,load,w_V,m_V every --dt");
+    app.add_option("--json", o.json, "metrics as one JSON object");
+    app.add_option("--vcd", o.vcd, "value change dump for GTKWave");
+    app.add_option("--plot", o.plot, "PNG of w, y and u against time (gnuplot)");
+    app.add_option("--pty", o.pty, "expose UART0 as a pseudo-terminal linked from PATH, run in real time");
+    app.add_option("--speed", o.speed, "real-time factor with --pty")->capture_default_str()->check(CLI::PositiveNumber);
+    app.add_option("--dt", o.dt, "trace step [s]")->capture_default_str()->check(CLI::Range(1e-5, 1.0));
+    app.add_option("--plant", o.plant, "rc | first:K,T | fopdt:K,L,T | second:K,wn,zeta")->capture_default_str();
+    app.add_flag("--strict", o.strict, "fail when the firmware uses Timer1 in a way simavr 1.6 emulates wrongly");
+    app.add_flag("-v,--verbose", o.verbose, "print every line the firmware sends, with its simulated time");
+    app.add_flag("--bench", o.bench, "print simulated seconds per wall second, harness vs bare libsimavr");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int rc = app.exit(e);
+        return rc == 0 ? 0 : 2;
+    }
+    if (!firmware_opt.empty()) o.firmware = firmware_opt == "none" ? "" : firmware_opt;
+    if (!bootloader_opt.empty()) o.bootloader = bootloader_opt == "none" ? "" : bootloader_opt;
+    try {
+        if (!o.firmware.empty() && !exists(o.firmware))
+            throw pssim::InputError(o.firmware + ": no such image (build it, or give --firmware)");
+        if (!o.bootloader.empty() && !exists(o.bootloader)) throw pssim::InputError(o.bootloader + ": no such image");
+        return run(o);
+    } catch (const pssim::InputError& e) {
+        std::fprintf(stderr, "pssim: %s\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "pssim: %s\n", e.what());
+        return 1;
+    }
+}
