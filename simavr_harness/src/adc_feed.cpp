@@ -60,6 +60,7 @@ void AdcFeed::on_trigger(avr_irq_t*, uint32_t value, void* param) {
     const double volts = self->sources_[ch] ? self->sources_[ch](t) : 0.0;
     const uint16_t code = hardware_code(volts);
     self->last_code_[ch] = code;
+    self->last_time_[ch] = t;
     ++self->conversions_;
     avr_raise_irq(avr_io_getirq(avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0 + ch), simavr_millivolts(code));
 }

@@ -271,8 +271,8 @@ void Simulator::at_cycle(uint64_t cycle, std::function<void()> fn) {
 
 void Simulator::watch_stack() {
     const uint16_t sp = uint16_t(avr_->data[kSpl] | (avr_->data[kSph] << 8));
-    if (sp >= kSramStart && sp < lowest_sp_) lowest_sp_ = sp;
-    if (bss_end_ && sp >= kSramStart && sp < bss_end_ && !overflow_reported_) {
+    if (sp < lowest_sp_) lowest_sp_ = sp;
+    if (bss_end_ && sp < bss_end_ && !overflow_reported_) {  // below SRAM too: into I/O space
         overflow_reported_ = true;
         char buf[128];
         std::snprintf(buf, sizeof buf, "stack overflow: SP = 0x%03x below the end of .bss 0x%03x at %.6f s", sp,

@@ -28,6 +28,7 @@ public:
     static uint32_t simavr_millivolts(uint16_t code);
 
     uint16_t last_code(uint8_t channel) const { return last_code_[channel & 7]; }
+    double last_sample_time(uint8_t channel) const { return last_time_[channel & 7]; }  // s, the S/H instant
     uint64_t conversions() const { return conversions_; }
 
 private:
@@ -37,6 +38,7 @@ private:
     Simulator& sim_;
     std::array<Source, 8> sources_{};
     std::array<uint16_t, 8> last_code_{};
+    std::array<double, 8> last_time_{};
     bool first_ = true;
     bool enabled_ = false;
     uint64_t conversions_ = 0;

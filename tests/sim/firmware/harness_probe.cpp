@@ -71,7 +71,7 @@ void pwm(uint8_t cs, uint16_t ocr) {
     DDRB |= 1 << PB1;
     TCCR1A = (1 << COM1A1) | (1 << WGM11) | (1 << WGM10);
     TCCR1B = (1 << WGM12) | (cs & 7);
-    OCR1A = ocr;  // after the mode: simavr 1.6 warns about OCR writes in mode 0
+    // OCR1A itself is written by the overflow interrupt only (as the firmware does)
     TIMSK1 = 1 << TOIE1;
 }
 

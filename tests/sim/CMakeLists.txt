@@ -1,0 +1,13 @@
+# Harness tests: plants against closed forms; the harness with the probe image in simavr; the CLI.
+add_executable(sim_tests test_plants.cpp test_harness.cpp test_pssim_cli.cpp)
+target_link_libraries(sim_tests PRIVATE pssim GTest::gtest_main)
+target_compile_definitions(sim_tests PRIVATE PROBE_ELF="${FW_OUTPUT_DIR}/harness_probe.elf"
+                                             PSSIM_BIN="$<TARGET_FILE:pssim_cli>")
+add_dependencies(sim_tests avr_images pssim_cli)
+gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 30)
+
+# A real client on the pseudo-terminal: socat talks to pssim --pty.
+find_program(SOCAT socat REQUIRED)
+add_test(NAME pty_roundtrip_with_socat
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pty_roundtrip.sh $<TARGET_FILE:pssim_cli> ${FW_OUTPUT_DIR}/harness_probe.elf)
+set_tests_properties(pty_roundtrip_with_socat PROPERTIES TIMEOUT 60)

@@ -1,0 +1,317 @@
+// The simavr harness against physics and the datasheet, with the probe image
+// (tests/sim/firmware/harness_probe.cpp) in the simulated ATmega88.
+#include <gtest/gtest.h>
+
+#include <simavr/avr_uart.h>
+#include <simavr/sim_avr.h>
+#include <simavr/sim_io.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "psdesign/sampling_design.hpp"
+#include "pssim/board.hpp"
+#include "pssim/runner.hpp"
+#include "pssim/scenario.hpp"
+
+using namespace pssim;
+
+namespace {
+
+struct Probe {
+    Board board;
+    std::vector<std::string> lines;
+    explicit Probe(const std::string& eeprom = "", bool strict = false)
+        : board(BoardOptions{PROBE_ELF, "", eeprom, strict}) {
+        board.uart().on_line([this](double, const std::string& l) { lines.push_back(l); });
+        board.start();
+        wait_line(0.2);  // the boot banner
+    }
+    // Runs until a new line arrives (or `timeout` simulated seconds pass); returns it ("" on timeout).
+    std::string wait_line(double timeout) {
+        const size_t n = lines.size();
+        const double end = board.sim().time() + timeout;
+        while (lines.size() == n && board.sim().time() < end)
+            if (!board.sim().run_for(0.001)) break;
+        return lines.size() > n ? lines.back() : "";
+    }
+    std::string ask(const std::string& cmd, double timeout = 0.5) {
+        board.uart().send_line(cmd, board.sim().time());
+        return wait_line(timeout);
+    }
+    // y at every PWM edge over [t0, t1): the extremes of the ripple
+    std::pair<double, double> ripple_extremes(double t0, double t1) {
+        auto ys = std::make_shared<std::vector<double>>();
+        board.pwm().on_edge([this, ys, t0](uint64_t c, bool) {
+            const double t = board.sim().cycles_to_seconds(c);
+            if (t >= t0) ys->push_back(board.plant().output(t));
+        });
+        board.sim().run_until(t1);
+        double lo = 1e9, hi = -1e9;
+        for (double y : *ys) lo = std::min(lo, y), hi = std::max(hi, y);
+        return {lo, hi};
+    }
+};
+
+std::string temp_path(const char* tag) {
+    return std::string("/tmp/pssim-test-") + tag + "-" + std::to_string(::getpid());
+}
+
+}  // namespace
+
+TEST(Harness, ConstantDutyGivesSteadyStateAndExactRipple) {
+    Probe p;
+    ASSERT_EQ(p.ask("pwm 2 511"), "ok");  // prescaler 8, duty 512/1024, T_OP = 1.024 ms
+    const auto [lo, hi] = p.ripple_extremes(9.0, 9.2);  // 18 T after the start: the transient is gone
+    const double mean = 0.5 * (lo + hi);
+    EXPECT_NEAR(mean, 1.0 * 0.5 * 5.0, 2.5 * 0.02);  // K * D * 5 V
+    const double exact = psdesign::ripple_exact(5.0, 0.5, 0.5, 1024.0 * 8 / 8e6);
+    EXPECT_NEAR(hi - lo, exact, exact * 0.02);
+    EXPECT_NEAR(p.board.pwm().mean_voltage(p.board.sim().cycles()), 2.5, 0.01);
+}
+
+TEST(Harness, ChamrazFigure9RippleIs245mV) {
+    Probe p;
+    // Timer1 fast PWM 10-bit, prescaler 1024, OCR1A = 255 at 8 MHz: 131 ms period, 32.8 ms on
+    ASSERT_EQ(p.ask("pwm 5 255"), "ok");
+    const auto [lo, hi] = p.ripple_extremes(9.0, 10.0);
+    const double exact = psdesign::ripple_exact(5.0, 0.25, 0.5, 1024.0 * 1024.0 / 8e6);
+    EXPECT_NEAR(hi - lo, exact, exact * 0.02);
+    EXPECT_NEAR(hi - lo, 0.245, 0.245 * 0.02);  // the paper measured 240 mV
+}
+
+TEST(Harness, LoadSwitchChangesGainAndTimeConstant) {
+    Probe p;
+    ASSERT_EQ(p.ask("pwm 2 511"), "ok");
+    p.board.sim().run_until(4.0);
+    const double y0 = p.board.plant().output(4.0);
+    p.board.set_load(true, 20e3);
+    p.board.sim().run_until(4.0 + 1.0 / 3.0);
+    const double y_inf = 2.5 * 2.0 / 3.0;  // K = 2/3
+    const double expected = y_inf + (y0 - y_inf) * std::exp(-1.0);  // one T = 1/3 s later
+    EXPECT_NEAR(p.board.plant().output(p.board.sim().time()), expected, 0.01 * y0);
+    p.board.sim().run_until(7.0);
+    EXPECT_NEAR(p.board.plant().output(7.0), y_inf, 0.02 * y_inf);
+}
+
+TEST(Harness, AdcCodeIsFloorOfVoltageTimes1024Over5) {
+    Probe p;
+    for (double v : {0.0, 0.003, 1.234, 2.5, 3.3333, 4.995, 5.2}) {
+        p.board.adc().set_constant(4, v);
+        const int expected = std::min(1023, int(std::floor(v * 1024 / 5.0)));
+        EXPECT_EQ(p.ask("adc 4"), "adc=" + std::to_string(expected)) << v << " V";
+    }
+}
+
+TEST(Harness, AdcSamplesThePlantAtTheHoldInstant) {
+    Probe p;
+    double t_start = -1;  // the first rising edge of OC1A
+    p.board.pwm().on_edge([&](uint64_t c, bool level) {
+        if (level && t_start < 0) t_start = p.board.sim().cycles_to_seconds(c);
+    });
+    ASSERT_EQ(p.ask("pwm 2 511"), "ok");
+    for (double t : {0.1, 0.3, 0.6, 1.5}) {
+        p.board.sim().run_until(t);  // on the rise: up to 5 V/s
+        const std::string r = p.ask("adc 5");
+        ASSERT_EQ(r.rfind("adc=", 0), 0u) << r;
+        const int code = std::stoi(r.substr(4));
+        EXPECT_EQ(code, p.board.adc().last_code(5));
+        // the RC driven by the mean voltage 2.5 V since the first edge, at the sample-and-hold instant
+        // (1.5 ADC clocks of 16 us after ADSC). +-1 LSB: the 1.3 mV ripple and the first PWM period,
+        // which still runs with the old OCR1A, are not in this model.
+        const double ts = p.board.adc().last_sample_time(5);
+        EXPECT_GT(ts, t);
+        const double y = 2.5 * (1 - std::exp(-(ts - t_start) / 0.5));
+        EXPECT_NEAR(code, std::floor(y * 1024 / 5.0), 1.0) << "at " << ts;
+    }
+}
+
+TEST(Harness, UartRoundTripAndLinePacing) {
+    Probe p;
+    std::vector<uint64_t> injected;
+    avr_irq_register_notify(avr_io_getirq(p.board.sim().avr(), AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT),
+                            [](avr_irq_t*, uint32_t, void* param) {
+                                auto* self = static_cast<std::pair<Probe*, std::vector<uint64_t>*>*>(param);
+                                self->second->push_back(self->first->board.sim().cycles());
+                            },
+                            new std::pair<Probe*, std::vector<uint64_t>*>(&p, &injected));
+    EXPECT_EQ(p.ask("echo hello simavr"), "ok HELLO SIMAVR");
+    ASSERT_EQ(injected.size(), std::string("echo hello simavr\n").size());
+    const uint64_t frame = 8000000ull * 10 / 38400;  // 2083 cycles: never faster than a real line
+    for (size_t i = 1; i < injected.size(); ++i) EXPECT_GE(injected[i] - injected[i - 1], frame);
+    EXPECT_EQ(p.ask("set nosuch 1"), "err unknown parameter");
+}
+
+TEST(Harness, EepromSurvivesPowerCyclesThroughTheFile) {
+    const std::string file = temp_path("eeprom");
+    std::remove(file.c_str());
+    int first = 0;
+    {
+        Probe p(file);
+        ASSERT_EQ(p.lines.size(), 1u);
+        std::sscanf(p.lines[0].c_str(), "boot mcusr=%*x boots=%d", &first);
+        EXPECT_EQ(p.ask("ee 300 42"), "ok");
+        p.board.power_cycle();  // saves the file, powers on again
+        EXPECT_EQ(p.wait_line(0.2), "boot mcusr=01 boots=" + std::to_string((first + 1) & 255));
+        p.board.save_eeprom();
+    }
+    {
+        Probe p(file);  // a new process would see the same
+        EXPECT_EQ(p.lines[0], "boot mcusr=01 boots=" + std::to_string((first + 2) & 255));
+        EXPECT_EQ(p.ask("eer 300"), "ee=42");
+    }
+    std::remove(file.c_str());
+}
+
+TEST(Harness, ResetKindIsVisibleInMcusr) {
+    Probe p;
+    EXPECT_EQ(p.lines[0].substr(0, 16), "boot mcusr=01 bo");  // power-on: PORF
+    p.board.sim().external_reset();
+    EXPECT_EQ(p.wait_line(0.2).substr(0, 13), "boot mcusr=02");  // EXTRF
+    p.board.uart().send_line("hang", p.board.sim().time());
+    EXPECT_EQ(p.wait_line(0.2).substr(0, 13), "boot mcusr=08");  // WDRF after ~16 ms
+}
+
+TEST(Harness, EepromWritesTakeTheirHardwareTime) {
+    Probe p;
+    ASSERT_EQ(p.ask("eeblock 100 8 170", 1.0), "ok");
+    const auto& w = p.board.eeprom().writes();
+    ASSERT_GE(w.size(), 8u);
+    for (size_t i = w.size() - 7; i < w.size(); ++i)
+        EXPECT_GE(w[i].cycle - w[i - 1].cycle, uint64_t(3.4e-3 * 8e6)) << i;  // eeprom_busy_wait saw EEPE
+}
+
+TEST(Harness, PowerCutDuringAnEepromWriteTearsThatByteOnly) {
+    const std::string file = temp_path("cut");
+    std::remove(file.c_str());
+    Probe p(file);
+    const size_t before = p.board.eeprom().writes().size();
+    p.board.uart().send_line("eeblock 100 10 170", p.board.sim().time());
+    // run until the 5th byte of the block has started, then cut 1 ms into its write window
+    while (p.board.eeprom().writes().size() < before + 5) ASSERT_TRUE(p.board.sim().run_for(0.0005));
+    const uint64_t fifth = p.board.eeprom().writes().back().cycle;
+    p.board.eeprom().cut_power_at(fifth + 8000, 7);
+    p.board.sim().run_for(0.1);
+    ASSERT_TRUE(p.board.eeprom().was_cut());
+    EXPECT_NEAR(double(p.board.sim().cycles()), double(fifth + 8000), 2.0);
+    EXPECT_EQ(p.board.eeprom().torn_address(), 104);
+    const auto ee = p.board.eeprom().contents();
+    for (int a = 100; a < 104; ++a) EXPECT_EQ(ee[a], 170) << a;
+    EXPECT_NE(ee[104], 170);
+    EXPECT_NE(ee[104], 0xFF);
+    for (int a = 105; a < 110; ++a) EXPECT_EQ(ee[a], 0xFF) << a;
+    // restart from the EEPROM left behind
+    p.board.power_cycle();
+    p.wait_line(0.2);
+    EXPECT_EQ(p.ask("eer 104"), "ee=" + std::to_string(ee[104]));
+    EXPECT_EQ(p.ask("eer 103"), "ee=170");
+    std::remove(file.c_str());
+}
+
+TEST(Harness, PowerCutBetweenWritesLeavesWholeBytes) {
+    Probe p;
+    const size_t before = p.board.eeprom().writes().size();
+    p.board.uart().send_line("eeblock 200 2 7", p.board.sim().time());
+    while (p.board.eeprom().writes().size() < before + 2) ASSERT_TRUE(p.board.sim().run_for(0.0005));
+    const uint64_t second = p.board.eeprom().writes().back().cycle;
+    p.board.eeprom().cut_power_at(second + 27200 + 2000, 3);  // after the last write window
+    p.board.sim().run_for(0.1);
+    ASSERT_TRUE(p.board.eeprom().was_cut());
+    EXPECT_EQ(p.board.eeprom().torn_address(), -1);
+    const auto ee = p.board.eeprom().contents();
+    EXPECT_EQ(ee[200], 7);
+    EXPECT_EQ(ee[201], 7);
+    EXPECT_EQ(ee[202], 0xFF);
+}
+
+TEST(Harness, StackHighWaterFollowsRecursionDepth) {
+    Probe p;
+    ASSERT_EQ(p.ask("deep 5"), "ok");
+    const int free5 = p.board.sim().stack_report().free_bytes();
+    ASSERT_EQ(p.ask("deep 25"), "ok");
+    const int free25 = p.board.sim().stack_report().free_bytes();
+    EXPECT_GE(free5 - free25, 20 * 16);  // >= 16 bytes per level
+    EXPECT_FALSE(p.board.sim().stack_report().overflowed);
+}
+
+TEST(Harness, StackOverflowIsDetected) {
+    Probe p;
+    p.board.uart().send_line("deep 200", p.board.sim().time());  // ~4 KB of stack in 1 KB of SRAM
+    p.board.sim().run_for(0.1);
+    EXPECT_TRUE(p.board.sim().stack_report().overflowed);
+    bool warned = false;
+    for (const auto& w : p.board.sim().warnings()) warned = warned || w.find("stack overflow") != std::string::npos;
+    EXPECT_TRUE(warned);
+}
+
+TEST(Harness, StrictModeStopsOnATimer1ModeSimavrGetsWrong) {
+    Probe p("", true);
+    const Scenario sc = parse_scenario_text("0.05 uart pwm14\n1.0 end\n", "test");
+    const RunResult r = run_scenario(p.board, sc, 1.0);
+    EXPECT_NE(r.strict_failure.find("mode 14"), std::string::npos) << r.strict_failure;
+    EXPECT_LT(r.end_s, 0.5);
+}
+
+TEST(Harness, StrictModeAcceptsTheRecommendedPwmPattern) {
+    Probe p("", true);
+    const Scenario sc = parse_scenario_text("0.05 uart pwm 2 300\n0.5 uart pwm 2 700\n1.0 end\n", "test");
+    const RunResult r = run_scenario(p.board, sc, 1.0);
+    EXPECT_EQ(r.strict_failure, "");
+    EXPECT_NEAR(r.end_s, 1.0, 1e-3);
+}
+
+TEST(Harness, VcdFileHasTheSignals) {
+    const std::string file = temp_path("vcd");
+    {
+        Probe p;
+        VcdWriter vcd(file);
+        p.board.enable_trace(0.001, &vcd);
+        ASSERT_EQ(p.ask("pwm 2 511"), "ok");
+        p.board.sim().run_until(0.2);
+    }
+    std::ifstream f(file);
+    std::string all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    EXPECT_NE(all.find("$var wire 1"), std::string::npos);
+    EXPECT_NE(all.find("oc1a_pb1"), std::string::npos);
+    EXPECT_NE(all.find("y_V"), std::string::npos);
+    EXPECT_GT(std::count(all.begin(), all.end(), '#'), 300);  // time stamps of PWM edges and samples
+    std::remove(file.c_str());
+}
+
+TEST(Scenario, MalformedLinesNameTheFileAndLine) {
+    auto err = [](const std::string& text) {
+        try {
+            parse_scenario_text(text, "s.txt");
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_EQ(err("0.1 uart hi\nabc uart x\n").substr(0, 7), "s.txt:2");
+    EXPECT_NE(err("1 load sideways\n").find("s.txt:1"), std::string::npos);
+    EXPECT_NE(err("1 adc 9 1.0\n").find("0..7"), std::string::npos);
+    EXPECT_NE(err("1 fly away\n").find("unknown command 'fly'"), std::string::npos);
+    EXPECT_NE(err("1\n").find("needs a command"), std::string::npos);
+    EXPECT_NE(err("-1 end\n").find("negative"), std::string::npos);
+    EXPECT_EQ(err("# comment\n\n0.5 load on\n0.6 load off\n1 end\n"), "no error");
+    EXPECT_THROW(preset_scenario("fig99"), InputError);
+}
+
+TEST(Scenario, PresetsFollowThePaper) {
+    const Scenario f12 = preset_scenario("fig12");
+    int steps = 0;
+    for (const auto& e : f12.events) steps += e.kind == Event::Kind::uart && e.text.rfind("set w", 0) == 0;
+    EXPECT_EQ(steps, 2);
+    EXPECT_GE(f12.end_time(), 9.0);
+    const Scenario f13 = preset_scenario("fig13");
+    bool on = false, off = false;
+    for (const auto& e : f13.events) {
+        if (e.kind == Event::Kind::load_on) on = e.t == 3.0 && e.value == 20000;
+        if (e.kind == Event::Kind::load_off) off = e.t == 6.0;
+    }
+    EXPECT_TRUE(on && off);
+}

@@ -1,0 +1,83 @@
+// The plant models against closed-form solutions (no simulator involved).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "psdesign/linear_plant.hpp"
+#include "psdesign/rc_plant.hpp"
+#include "psdesign/sampling_design.hpp"
+
+using namespace psdesign;
+
+TEST(RcPlant, StepResponseIsTheExponential) {
+    RcPlant rc;  // 10 kOhm, 50 uF
+    rc.set_input(0.0, 5.0);
+    for (double t : {0.1, 0.5, 1.0, 2.5})
+        EXPECT_NEAR(rc.output(t), 5.0 * (1 - std::exp(-t / 0.5)), 1e-12) << t;
+    EXPECT_DOUBLE_EQ(rc.time_constant(), 0.5);
+}
+
+TEST(RcPlant, LoadChangesGainAndTimeConstantAsComputed) {
+    RcPlant rc;
+    rc.set_load(0.0, true, 20e3);
+    EXPECT_NEAR(rc.gain(), 2.0 / 3.0, 1e-12);           // R_L / (R + R_L)
+    EXPECT_NEAR(rc.time_constant(), 1.0 / 3.0, 1e-12);  // C (R || R_L)
+    rc.set_input(0.0, 3.0);
+    EXPECT_NEAR(rc.output(1.0 / 3.0), 2.0 * (1 - std::exp(-1.0)), 1e-12);
+    rc.set_load(1.0 / 3.0, false, 0);
+    EXPECT_DOUBLE_EQ(rc.gain(), 1.0);
+}
+
+TEST(RcPlant, SquareWaveRippleEqualsTheClosedForm) {
+    // Drive the RC edge by edge at 25 % duty, 131 ms period (Chamraz Fig. 9), and measure pk-pk.
+    RcPlant rc;
+    const double period = 1024.0 * 1024.0 / 8e6, duty = 0.25;
+    double lo = 1e9, hi = -1e9;
+    for (int k = 0; k < 200; ++k) {
+        const double t0 = k * period;
+        rc.set_input(t0, 5.0);
+        const double at_rise = rc.output(t0);
+        rc.set_input(t0 + duty * period, 0.0);
+        const double at_fall = rc.output(t0 + duty * period);
+        if (k > 150) {
+            lo = std::min(lo, at_rise);
+            hi = std::max(hi, at_fall);
+        }
+    }
+    EXPECT_NEAR(hi - lo, ripple_exact(5.0, duty, 0.5, period), 1e-9);
+    EXPECT_NEAR(hi - lo, 0.245, 0.245 * 0.02);
+}
+
+TEST(LinearPlant, FirstOrderEqualsTheRc) {
+    auto lp = LinearPlant::first_order(1.0, 0.5);
+    RcPlant rc;
+    for (int k = 0; k < 400; ++k) {
+        const double t = k * 0.0125;
+        const double u = (k / 7) % 2 ? 5.0 : 1.0;
+        lp.set_input(t, u);
+        rc.set_input(t, u);
+        EXPECT_NEAR(lp.output(t + 0.006), rc.output(t + 0.006), 1e-9);
+    }
+    EXPECT_LE(lp.cached_intervals(), 8u);  // repeating intervals reuse the matrix exponential
+}
+
+TEST(LinearPlant, SecondOrderStepMatchesTheAnalyticResponse) {
+    const double k = 2.0, wn = 4.0, zeta = 0.3;
+    auto p = LinearPlant::second_order(k, wn, zeta);
+    p.set_input(0.0, 1.0);
+    const double wd = wn * std::sqrt(1 - zeta * zeta), phi = std::acos(zeta);
+    for (double t : {0.1, 0.4, 0.8, 1.5, 3.0}) {
+        const double y = k * (1 - std::exp(-zeta * wn * t) * std::sin(wd * t + phi) / std::sqrt(1 - zeta * zeta));
+        EXPECT_NEAR(p.output(t), y, 1e-9) << t;
+    }
+}
+
+TEST(LinearPlant, DeadTimeDelaysTheInputByL) {
+    // Bengtsson's heating plant shape: K, L = 9 s, T = 100 s
+    auto p = LinearPlant::fopdt(0.5, 9.0, 100.0);
+    p.set_input(0.0, 2.0);
+    EXPECT_DOUBLE_EQ(p.output(8.999), 0.0);
+    for (double t : {20.0, 109.0, 300.0})
+        EXPECT_NEAR(p.output(t), 1.0 * (1 - std::exp(-(t - 9.0) / 100.0)), 1e-9) << t;
+    EXPECT_NEAR(p.predict(300.0), p.output(300.0), 1e-12);
+}
