@@ -62,6 +62,7 @@ void AdcFeed::on_trigger(avr_irq_t*, uint32_t value, void* param) {
     self->last_code_[ch] = code;
     self->last_time_[ch] = t;
     ++self->conversions_;
+    for (auto& fn : self->listeners_) fn(ch, t, code);
     avr_raise_irq(avr_io_getirq(avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0 + ch), simavr_millivolts(code));
 }
 

@@ -1,20 +1,22 @@
 #include "pssim/board.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
 
 #include "../../avr/board/board_map.hpp"
 #include "psdesign/rc_plant.hpp"
+#include "pssim/vcd.hpp"
 
 namespace pssim {
 
 namespace {
 constexpr double kHigh = board::kAdcRefMillivolts / 1000.0;  // the pin drives 0 / 5 V
-}
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
 
-Board::Board(const BoardOptions& o)
-    : opt_(o), sim_(board::kCpuHz), w_V_(std::numeric_limits<double>::quiet_NaN()), m_V_(w_V_) {
+Board::Board(const BoardOptions& o) : opt_(o), sim_(board::kCpuHz), w_V_(kNaN), m_V_(kNaN) {
     if (!o.application.empty()) sim_.load_application(o.application);
     if (!o.bootloader.empty()) sim_.load_bootloader(o.bootloader);
     if (o.application.empty() && o.bootloader.empty()) throw InputError("no image to run (no firmware, no bootloader)");
@@ -25,10 +27,13 @@ Board::Board(const BoardOptions& o)
     plant_ = std::make_unique<psdesign::RcPlant>(board::kPlantR, board::kPlantC);
     pwm_->on_edge([this](uint64_t cycle, bool level) {
         plant_->set_input(sim_.cycles_to_seconds(cycle), level ? kHigh : 0.0);
-        if (vcd_) vcd_->change(vcd_pwm_, sim_.cycles_to_seconds(cycle), level);
+        if (recording_) edges_.push_back({cycle, level});
     });
     adc_->set_source(board::kPlantAdcChannel, [this](double t) { return plant_->predict(t); });
-    uart_->on_line([this](double, const std::string& line) { parse_data_line(line); });
+    adc_->on_sample([this](uint8_t ch, double t, uint16_t code) {
+        if (recording_ && ch == board::kPlantAdcChannel) samples_.push_back({t, code});
+    });
+    uart_->on_line([this](double t, const std::string& line) { parse_data_line(t, line); });
 }
 
 Board::~Board() = default;
@@ -38,13 +43,14 @@ void Board::use_plant(std::unique_ptr<psdesign::Plant> p) { plant_ = std::move(p
 void Board::set_load(bool on, double ohms) {
     plant_->set_load(sim_.time(), on, ohms);
     load_on_ = on;
-    if (vcd_) vcd_->change(vcd_load_, sim_.time(), on);
+    if (recording_) loads_.push_back({sim_.time(), on, ohms});
 }
 
 void Board::set_setpoint_voltage(double volts) { adc_->set_constant(board::kSetpointAdcChannel, volts); }
 
 void Board::start() {
     if (!opt_.eeprom_file.empty()) eeprom_->load_file(opt_.eeprom_file);
+    initial_plant_ = plant_->clone();
     sim_.power_on();
 }
 
@@ -58,7 +64,7 @@ void Board::power_cycle() {
 }
 
 // Data lines are label:value pairs (Arduino Serial Plotter style); w and m are in mV.
-void Board::parse_data_line(const std::string& line) {
+void Board::parse_data_line(double t, const std::string& line) {
     auto field = [&line](const char* label, double& out) {
         const std::string key = std::string(label) + ":";
         for (size_t pos = line.find(key); pos != std::string::npos; pos = line.find(key, pos + 1)) {
@@ -66,35 +72,91 @@ void Board::parse_data_line(const std::string& line) {
             char* end = nullptr;
             const double v = std::strtod(line.c_str() + pos + key.size(), &end);
             if (end != line.c_str() + pos + key.size()) out = v / 1000.0;
-            return;
+            return true;
         }
+        return false;
     };
-    field("w", w_V_);
-    field("m", m_V_);
+    const bool w = field("w", w_V_), m = field("m", m_V_);
+    if ((w || m) && recording_) reports_.push_back({t, w_V_, m_V_});
 }
 
-void Board::enable_trace(double dt_s, VcdWriter* vcd) {
-    vcd_ = vcd;
-    if (vcd_) {
-        vcd_pwm_ = vcd_->add_wire("oc1a_pb1", 1);
-        vcd_y_ = vcd_->add_real("y_V");
-        vcd_adc_ = vcd_->add_wire("adc5_code", 10);
-        vcd_tx_ = vcd_->add_wire("uart_tx_byte", 8);
-        vcd_load_ = vcd_->add_wire("load", 1);
-        uart_->on_byte([this](uint64_t cycle, uint8_t b) { vcd_->change(vcd_tx_, sim_.cycles_to_seconds(cycle), b); });
-    }
-    const uint64_t step = sim_.seconds_to_cycles(dt_s);
-    sim_.every(step, [this](uint64_t cycle) {
-        const double t = sim_.cycles_to_seconds(cycle);
-        const double y = plant_->output(t);
-        const uint16_t code = adc_->last_code(board::kPlantAdcChannel);
-        trace_.push_back({t, y, pwm_->mean_voltage(cycle), code, load_on_, w_V_, m_V_});
-        if (vcd_) {
-            vcd_->change_real(vcd_y_, t, y);
-            vcd_->change(vcd_adc_, t, code);
+std::vector<TraceRow> Board::trace(double dt_s) const {
+    std::vector<TraceRow> rows;
+    if (!initial_plant_) return rows;
+    auto plant = initial_plant_->clone();
+    const double f = sim_.frequency();
+    const double end = sim_.time();
+    size_t ie = 0, il = 0, is = 0, ir = 0;
+    uint64_t rise = 0, prev_rise = 0, fall = 0, high = 0;
+    bool level = false, load = false;
+    uint16_t code = 0;
+    double w = kNaN, m = kNaN;
+    rows.reserve(size_t(end / dt_s) + 1);
+    for (long k = 0;; ++k) {
+        const double t = k * dt_s;
+        if (t > end + 1e-12) break;
+        // apply, in time order, every edge and load change up to t
+        while (true) {
+            const double te = ie < edges_.size() ? edges_[ie].cycle / f : 1e300;
+            const double tl = il < loads_.size() ? loads_[il].t : 1e300;
+            if (std::min(te, tl) > t) break;
+            if (te <= tl) {
+                const Edge& e = edges_[ie++];
+                plant->set_input(te, e.level ? kHigh : 0.0);
+                if (e.level) {
+                    if (rise) high = fall > rise ? fall - rise : 0;
+                    prev_rise = rise;
+                    rise = e.cycle;
+                } else {
+                    fall = e.cycle;
+                }
+                level = e.level;
+            } else {
+                const Load& l = loads_[il++];
+                plant->set_load(l.t, l.on, l.ohms);
+                load = l.on;
+            }
         }
-        return true;
-    });
+        while (is < samples_.size() && samples_[is].t <= t) code = samples_[is++].code;
+        while (ir < reports_.size() && reports_[ir].t <= t) {
+            w = reports_[ir].w;
+            m = reports_[ir].m;
+            ++ir;
+        }
+        // u: mean pin voltage over the last complete PWM period, the level if it stopped toggling
+        double u = level ? kHigh : 0.0;
+        const uint64_t now = uint64_t(t * f);
+        if (prev_rise && rise > prev_rise && now - std::max(rise, fall) <= 2 * (rise - prev_rise))
+            u = kHigh * double(high) / double(rise - prev_rise);
+        rows.push_back({t, plant->output(t), u, code, load, w, m});
+    }
+    return rows;
+}
+
+void Board::write_vcd(const std::string& path, double dt_s) const {
+    VcdWriter vcd(path);
+    const int pin = vcd.add_wire("oc1a_pb1", 1), y = vcd.add_real("y_V"), adc = vcd.add_wire("adc5_code", 10),
+              tx = vcd.add_wire("uart_tx_byte", 8), ld = vcd.add_wire("load", 1);
+    const auto rows = trace(dt_s);
+    const auto& bytes = uart_->transmitted();
+    const double f = sim_.frequency();
+    size_t ie = 0, is = 0, ib = 0, il = 0;
+    for (const TraceRow& r : rows) {
+        // everything up to this row, in time order
+        while (true) {
+            const double te = ie < edges_.size() ? edges_[ie].cycle / f : 1e300;
+            const double ts = is < samples_.size() ? samples_[is].t : 1e300;
+            const double tb = ib < bytes.size() ? bytes[ib].cycle / f : 1e300;
+            const double tl = il < loads_.size() ? loads_[il].t : 1e300;
+            const double tmin = std::min({te, ts, tb, tl});
+            if (tmin > r.t_s) break;
+            if (tmin == te) vcd.change(pin, te, edges_[ie++].level);
+            else if (tmin == ts) vcd.change(adc, ts, samples_[is++].code);
+            else if (tmin == tb) vcd.change(tx, tb, bytes[ib++].value);
+            else vcd.change(ld, tl, loads_[il++].on);
+        }
+        vcd.change_real(y, r.t_s, r.y_V);
+    }
 }
 
 }  // namespace pssim

@@ -41,7 +41,7 @@ void press_button(Board& b, int n, bool pressed) {
 
 }  // namespace
 
-RunResult run_scenario(Board& board, const Scenario& sc, double duration_s) {
+RunResult run_scenario(Board& board, const Scenario& sc, double duration_s, double dt_s) {
     RunResult r;
     const double end = std::min(duration_s > 0 ? duration_s : sc.end_time(), sc.end_time());
     auto run_to = [&](double t) {
@@ -73,7 +73,7 @@ RunResult run_scenario(Board& board, const Scenario& sc, double duration_s) {
     }
     if (!r.avr_stopped && r.strict_failure.empty()) run_to(end);
     r.end_s = board.sim().time();
-    compute_metrics(sc, board.trace(), r);
+    compute_metrics(sc, board.trace(dt_s), r);
     return r;
 }
 
@@ -196,13 +196,15 @@ void write_plot(const std::string& png, const std::vector<TraceRow>& trace, cons
     if (fd < 0) throw std::runtime_error("cannot create a temporary file for gnuplot");
     close(fd);
     write_csv(tmpl, trace);
+    bool have_w = false;
+    for (const auto& r : trace) have_w = have_w || !std::isnan(r.w_V);
+    const std::string w_plot = have_w ? "'' using 1:6 with lines dt 2 lw 2 lc 'black' title 'w (setpoint)', " : "";
     const std::string script =
         "set terminal pngcairo size 1000,560 noenhanced font ',10'\n"
         "set output '" + png + "'\n"
         "set datafile separator ','\nset key autotitle columnhead\nset key top right\nset grid\n"
         "set title '" + title + "'\nset xlabel 't [s]'\nset ylabel 'V'\nset yrange [-0.1:5.2]\n"
-        "plot '" + std::string(tmpl) + "' using 1:6 with lines dt 2 lw 2 lc 'black' title 'w (setpoint)', "
-        "'' using 1:3 with lines lc rgb '#a0c0ff' title 'u (mean PWM voltage)', "
+        "plot '" + std::string(tmpl) + "' using 1:3 with lines lc rgb '#a0c0ff' title 'u (mean PWM voltage)', " + w_plot +
         "'' using 1:2 with lines lw 2 lc 'red' title 'y (capacitor voltage)'\n";
     std::FILE* g = popen("gnuplot", "w");
     if (!g) throw std::runtime_error("gnuplot not found (apt-get install gnuplot-nox)");

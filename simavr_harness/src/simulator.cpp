@@ -141,10 +141,6 @@ Simulator::Simulator(uint32_t frequency_hz) : frequency_(frequency_hz) {
     hook_->io.reset = ResetHook::on_reset;
     hook_->sim = this;
     avr_register_io(avr_, &hook_->io);
-    every(1000, [this](uint64_t) {
-        watch_stack();
-        return true;
-    });
 }
 
 Simulator::~Simulator() {
@@ -269,9 +265,12 @@ void Simulator::at_cycle(uint64_t cycle, std::function<void()> fn) {
     timers_.push_back(std::move(t));
 }
 
+// Called after every avr_run (one instruction, or one sleep chunk): SP is a 2-byte read, so the watch
+// sees every push and call; simavr itself lets the stack run through I/O space and the registers.
 void Simulator::watch_stack() {
     const uint16_t sp = uint16_t(avr_->data[kSpl] | (avr_->data[kSph] << 8));
-    if (sp < lowest_sp_) lowest_sp_ = sp;
+    if (sp >= lowest_sp_) return;
+    lowest_sp_ = sp;
     if (bss_end_ && sp < bss_end_ && !overflow_reported_) {  // below SRAM too: into I/O space
         overflow_reported_ = true;
         char buf[128];
@@ -311,6 +310,7 @@ bool Simulator::run_until_cycle(uint64_t cycle) {
         avr_->run_cycle_limit = left < 1000 ? left : 1000;
         const uint64_t before = avr_->cycle;
         const int state = avr_run(avr_);
+        watch_stack();
         if (state == cpu_Done || state == cpu_Crashed) return false;
         since_pace += avr_->cycle - before;
         if (realtime_speed_ > 0 && since_pace > frequency_ / 1000) {

@@ -9,6 +9,7 @@ extern "C" {  // libsimavrparts' header has no extern "C" of its own
 #include <unistd.h>
 
 #include <cstdio>
+#include <algorithm>
 #include <cstring>
 
 namespace pssim {
@@ -24,7 +25,6 @@ Uart::Uart(Simulator& sim, uint32_t baud) : sim_(sim) {
     avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT), on_output, this);
     avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XON), on_xon, this);
     avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XOFF), on_xoff, this);
-    sim.every(frame_cycles_, [this](uint64_t c) { return pump(c); });
 }
 
 Uart::~Uart() {
@@ -56,13 +56,30 @@ void Uart::on_xoff(avr_irq_t*, uint32_t, void* param) { static_cast<Uart*>(param
 
 void Uart::send(const std::string& bytes, double t_s) {
     const uint64_t at = sim_.seconds_to_cycles(t_s);
+    const bool idle = queue_.empty();
     for (unsigned char c : bytes) queue_.push_back({at, c});
+    // The pump runs only while bytes wait (a timer per frame would cost more than a sleeping AVR).
+    if (idle && !queue_.empty()) {
+        const uint64_t now = sim_.cycles();
+        const uint64_t first = std::max({at, next_free_, now + 1});
+        sim_.at_cycle(first, [this] { pump_and_rearm(); });
+    }
+}
+
+void Uart::pump_and_rearm() {
+    pump(sim_.cycles());
+    if (!queue_.empty()) {
+        const uint64_t now = sim_.cycles();
+        const uint64_t next = std::max({queue_.front().earliest, next_free_, now + 1});
+        sim_.at_cycle(next, [this] { pump_and_rearm(); });
+    }
 }
 
 bool Uart::pump(uint64_t cycle) {
     if (queue_.empty() || cycle < queue_.front().earliest || cycle < next_free_) return true;
     if (xoff_) {
         ++xoff_waits_;
+        next_free_ = cycle + frame_cycles_;  // try again one frame later
         return true;
     }
     const uint8_t b = queue_.front().value;

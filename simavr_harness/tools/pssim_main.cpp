@@ -1,6 +1,7 @@
 // pssim: run the pscontrol firmware in simavr with the RC plant (or another model) on the PWM pin.
 // See docs/simulation.md. Exit status: 0 done, 1 the AVR crashed or --strict stopped the run, 2 bad input.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -116,12 +117,20 @@ struct Options {
     bool strict = false, bench = false, verbose = false;
 };
 
-double run_bare(const Options& o, uint64_t cycles) {
+// The same image and the same UART input, but no plant, no ADC feed, no PWM capture, no trace: what
+// the harness costs on top of libsimavr.
+double run_bare(const Options& o, const pssim::Scenario& sc, uint64_t cycles) {
     pssim::Simulator sim;
     if (!o.firmware.empty()) sim.load_application(o.firmware);
     if (!o.bootloader.empty()) sim.load_bootloader(o.bootloader);
+    pssim::Uart uart(sim, 38400);
     sim.power_on();
     const auto t0 = std::chrono::steady_clock::now();
+    for (const auto& e : sc.events) {
+        if (sim.seconds_to_cycles(e.t) >= cycles) break;
+        sim.run_until(e.t);
+        if (e.kind == pssim::Event::Kind::uart) uart.send_line(e.text, e.t);
+    }
     sim.run_until_cycle(cycles);
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -143,9 +152,6 @@ int run(const Options& o) {
 
     pssim::Board board(bo);
     board.use_plant(make_plant(o.plant));
-    std::unique_ptr<pssim::VcdWriter> vcd;
-    if (!o.vcd.empty()) vcd = std::make_unique<pssim::VcdWriter>(o.vcd);
-    board.enable_trace(o.dt, vcd.get());
     if (o.verbose)
         board.uart().on_line([](double t, const std::string& line) { std::fprintf(stderr, "%10.6f  %s\n", t, line.c_str()); });
     board.start();
@@ -156,37 +162,62 @@ int run(const Options& o) {
                     o.duration > 0 ? "" : ", until killed");
         std::fflush(stdout);
         board.sim().set_realtime(o.speed);
+        board.set_recording(!o.csv.empty() || !o.vcd.empty());  // hours of PWM edges otherwise
         std::signal(SIGINT, [](int) { g_interrupted = 1; });
         std::signal(SIGTERM, [](int) { g_interrupted = 1; });
         while (!g_interrupted && (o.duration <= 0 || board.sim().time() < o.duration))
             if (!board.sim().run_for(0.01)) break;
         board.save_eeprom();
-        if (!o.csv.empty()) pssim::write_csv(o.csv, board.trace());
+        if (!o.csv.empty()) pssim::write_csv(o.csv, board.trace(o.dt));
+        if (!o.vcd.empty()) board.write_vcd(o.vcd, o.dt);
         return board.sim().stopped() ? 1 : 0;
     }
 
     const auto t0 = std::chrono::steady_clock::now();
     apply_settings(board, sets);
-    pssim::RunResult r = pssim::run_scenario(board, sc, o.duration);
+    pssim::RunResult r = pssim::run_scenario(board, sc, o.duration, o.dt);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     board.save_eeprom();
 
-    if (!o.csv.empty()) pssim::write_csv(o.csv, board.trace());
-    if (!o.plot.empty()) pssim::write_plot(o.plot, board.trace(), "pssim " + o.scenario);
+    if (!o.csv.empty()) pssim::write_csv(o.csv, board.trace(o.dt));
+    if (!o.vcd.empty()) board.write_vcd(o.vcd, o.dt);
+    if (!o.plot.empty()) pssim::write_plot(o.plot, board.trace(o.dt), "pssim " + o.scenario);
     if (!o.json.empty()) {
         std::ofstream j(o.json);
         if (!j) throw pssim::InputError(o.json + ": cannot write the JSON file");
         j << pssim::metrics_json(r, o.scenario, board) << "\n";
     }
     if (o.bench) {
-        const double bare = run_bare(o, board.sim().cycles());
+        // Short runs are noisy: repeat both until each has taken >= 0.5 s of wall time, take medians.
+        auto median = [](std::vector<double> v) {
+            std::sort(v.begin(), v.end());
+            return v[v.size() / 2];
+        };
+        std::vector<double> walls{wall}, bares;
+        for (double total = wall; total < 0.5 || walls.size() < 5;) {
+            pssim::Board b2(bo);
+            b2.use_plant(make_plant(o.plant));
+            b2.start();
+            const auto s0 = std::chrono::steady_clock::now();
+            apply_settings(b2, sets);
+            pssim::run_scenario(b2, sc, o.duration, o.dt);
+            walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count());
+            total += walls.back();
+        }
+        for (double total = 0; total < 0.5 || bares.size() < 5;) {
+            bares.push_back(run_bare(o, sc, board.sim().cycles()));
+            total += bares.back();
+        }
+        const double bare = median(bares);
+        const double wall_med = median(walls);
         const double sim_s = r.end_s;
         std::printf("pssim bench (%s, %.2f simulated s, %llu cycles)\n", o.scenario.c_str(), sim_s,
                     (unsigned long long)board.sim().cycles());
-        std::printf("  harness (plant, ADC, UART, trace): %8.1f simulated s per wall s (%.1fx real time)\n", sim_s / wall,
-                    sim_s / wall);
-        std::printf("  bare libsimavr, same image:        %8.1f simulated s per wall s\n", sim_s / bare);
-        std::printf("  harness overhead:                  %8.1f %%\n", (wall / bare - 1.0) * 100.0);
+        std::printf("  harness (plant, ADC, UART, trace): %8.1f simulated s per wall s (%.1fx real time at 8 MHz)\n",
+                    sim_s / wall_med, sim_s / wall_med);
+        std::printf("  bare libsimavr, same image+input:  %8.1f simulated s per wall s\n", sim_s / bare);
+        std::printf("  harness overhead:                  %8.1f %%   (medians of %zu and %zu runs)\n",
+                    (wall_med / bare - 1.0) * 100.0, walls.size(), bares.size());
     } else {
         std::fputs(pssim::metrics_table(r).c_str(), stdout);
         const pssim::StackReport st = board.sim().stack_report();

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include "pssim/board.hpp"
 #include "pssim/runner.hpp"
 #include "pssim/scenario.hpp"
+#include "pssim/vcd.hpp"
 
 using namespace pssim;
 
@@ -268,10 +270,9 @@ TEST(Harness, VcdFileHasTheSignals) {
     const std::string file = temp_path("vcd");
     {
         Probe p;
-        VcdWriter vcd(file);
-        p.board.enable_trace(0.001, &vcd);
         ASSERT_EQ(p.ask("pwm 2 511"), "ok");
         p.board.sim().run_until(0.2);
+        p.board.write_vcd(file);
     }
     std::ifstream f(file);
     std::string all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
@@ -279,6 +280,15 @@ TEST(Harness, VcdFileHasTheSignals) {
     EXPECT_NE(all.find("oc1a_pb1"), std::string::npos);
     EXPECT_NE(all.find("y_V"), std::string::npos);
     EXPECT_GT(std::count(all.begin(), all.end(), '#'), 300);  // time stamps of PWM edges and samples
+    // time stamps never go backwards
+    long last = -1;
+    std::istringstream in(all);
+    for (std::string l; std::getline(in, l);)
+        if (!l.empty() && l[0] == '#') {
+            const long t = std::stol(l.substr(1));
+            EXPECT_GT(t, last);
+            last = t;
+        }
     std::remove(file.c_str());
 }
 

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <vector>
 
 #include "pssim/simulator.hpp"
 
@@ -22,6 +23,8 @@ public:
     explicit AdcFeed(Simulator& sim);
     void set_source(uint8_t channel, Source s);
     void set_constant(uint8_t channel, double volts);
+    // Called for every conversion: channel, S/H instant (s), code.
+    void on_sample(std::function<void(uint8_t, double, uint16_t)> fn) { listeners_.push_back(std::move(fn)); }
 
     // The hardware code for a voltage, and the millivolts that make simavr 1.6 produce it.
     static uint16_t hardware_code(double volts);
@@ -37,6 +40,7 @@ private:
 
     Simulator& sim_;
     std::array<Source, 8> sources_{};
+    std::vector<std::function<void(uint8_t, double, uint16_t)>> listeners_;
     std::array<uint16_t, 8> last_code_{};
     std::array<double, 8> last_time_{};
     bool first_ = true;

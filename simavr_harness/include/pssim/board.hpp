@@ -1,7 +1,11 @@
 // The simulated MiniMEXLE: the ATmega88 with the parts wired as on the board (avr/board/board_map.hpp):
 // OC1A drives the plant (the RC by default), the plant's output feeds ADC5, ADC4 carries the optional
-// setpoint potentiometer, UART0 at 38400 baud, the EEPROM backed by a file. A trace at a fixed step
-// records what pssim writes to CSV/VCD.
+// setpoint potentiometer, UART0 at 38400 baud, the EEPROM backed by a file.
+//
+// The run is recorded as events (every PWM edge, ADC sample, load change and firmware data line); the
+// trace at a fixed step and the VCD are produced afterwards by replaying the plant from its initial
+// state. So sampling a trace costs nothing while the AVR runs (a 1 kHz timer would cost more than a
+// sleeping AVR) and the trace is exact at every step.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -14,7 +18,6 @@
 #include "pssim/pwm_output.hpp"
 #include "pssim/simulator.hpp"
 #include "pssim/uart.hpp"
-#include "pssim/vcd.hpp"
 
 namespace pssim {
 
@@ -55,16 +58,18 @@ public:
     void save_eeprom() const;
     bool run_until(double t_s) { return sim_.run_until(t_s); }
 
-    // Records a TraceRow every dt seconds (and VCD changes when vcd is given).
-    void enable_trace(double dt_s, VcdWriter* vcd = nullptr);
-    const std::vector<TraceRow>& trace() const { return trace_; }
+    // Recording (on by default) feeds trace() and write_vcd(); long interactive runs may turn it off.
+    void set_recording(bool on) { recording_ = on; }
+    // The trace from t = 0 to now at step dt.
+    std::vector<TraceRow> trace(double dt_s = 0.001) const;
+    void write_vcd(const std::string& path, double dt_s = 0.001) const;
 
     // The last w and m the firmware reported (V); NaN before the first data line.
     double reported_w() const { return w_V_; }
     double reported_m() const { return m_V_; }
 
 private:
-    void parse_data_line(const std::string& line);
+    void parse_data_line(double t, const std::string& line);
 
     BoardOptions opt_;
     Simulator sim_;
@@ -72,12 +77,18 @@ private:
     std::unique_ptr<AdcFeed> adc_;
     std::unique_ptr<Uart> uart_;
     std::unique_ptr<Eeprom> eeprom_;
-    std::unique_ptr<psdesign::Plant> plant_;
-    bool load_on_ = false;
+    std::unique_ptr<psdesign::Plant> plant_, initial_plant_;
+    bool load_on_ = false, recording_ = true;
     double w_V_, m_V_;
-    std::vector<TraceRow> trace_;
-    VcdWriter* vcd_ = nullptr;
-    int vcd_pwm_ = -1, vcd_y_ = -1, vcd_adc_ = -1, vcd_tx_ = -1, vcd_load_ = -1;
+
+    struct Edge { uint64_t cycle; bool level; };
+    struct Load { double t; bool on; double ohms; };
+    struct Sample { double t; uint16_t code; };
+    struct Report { double t, w, m; };
+    std::vector<Edge> edges_;
+    std::vector<Load> loads_;
+    std::vector<Sample> samples_;
+    std::vector<Report> reports_;
 };
 
 }  // namespace pssim

@@ -34,7 +34,7 @@ struct RunResult {
 
 // Runs the events in time order (each applied when the simulation reaches its time). Setpoint steps
 // are the "uart set w <V>" events.
-RunResult run_scenario(Board& board, const Scenario& sc, double duration_s);
+RunResult run_scenario(Board& board, const Scenario& sc, double duration_s, double dt_s = 0.001);
 
 void compute_metrics(const Scenario& sc, const std::vector<TraceRow>& trace, RunResult& r);
 

@@ -48,6 +48,7 @@ private:
     static void on_xon(::avr_irq_t*, uint32_t v, void* param);
     static void on_xoff(::avr_irq_t*, uint32_t v, void* param);
     bool pump(uint64_t cycle);
+    void pump_and_rearm();
 
     Simulator& sim_;
     uint64_t frame_cycles_;

@@ -27,6 +27,7 @@ public:
     void set_input(double t, double u) override;
     double output(double t) override;
     double predict(double t) const override;
+    std::unique_ptr<Plant> clone() const override { return std::make_unique<LinearPlant>(*this); }
 
     size_t cached_intervals() const { return cache_.size(); }
 

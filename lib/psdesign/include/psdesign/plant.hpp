@@ -1,6 +1,7 @@
 // A plant driven by a piecewise-constant input voltage and read at any instant. Time is in seconds and
 // never goes backwards; between input changes the plant is integrated exactly (no fixed-step solver).
 #pragma once
+#include <memory>
 
 namespace psdesign {
 
@@ -15,6 +16,8 @@ public:
     virtual double predict(double t) const = 0;
     // Switchable load (only plants that have one react); ohms ignored when off.
     virtual void set_load(double /*t*/, bool /*on*/, double /*ohms*/) {}
+    // A copy with the same state (the harness replays a run from it to produce the trace).
+    virtual std::unique_ptr<Plant> clone() const = 0;
 };
 
 }  // namespace psdesign

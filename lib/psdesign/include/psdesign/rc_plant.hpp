@@ -12,6 +12,7 @@ public:
     void set_input(double t, double u) override;
     double output(double t) override;
     double predict(double t) const override;
+    std::unique_ptr<Plant> clone() const override { return std::make_unique<RcPlant>(*this); }
     void set_load(double t, bool on, double ohms) override;
 
     double gain() const;           // K with the present load
