@@ -137,8 +137,8 @@ void write_csv(const std::string& path, const std::vector<TraceRow>& trace) {
 std::string metrics_table(const RunResult& r) {
     std::ostringstream o;
     char buf[256];
-    o << "setpoint steps:\n";
-    o << "    t [s]  from -> to [V]  overshoot   rise 10-90  settle 2%  settle 1%  ss error  ripple\n";
+    if (r.steps.empty()) o << "setpoint steps: none (no 'set w' line in the scenario)\n";
+    else o << "setpoint steps:\n    t [s]  from -> to [V]  overshoot   rise 10-90  settle 2%  settle 1%  ss error  ripple\n";
     for (const auto& s : r.steps) {
         std::snprintf(buf, sizeof buf, "  %7.3f  %5.3f -> %5.3f  %8.2f%%  %9.3f s %8.3f s %8.3f s %6.1f mV %5.1f mV\n", s.t_s,
                       s.from_V, s.to_V, s.m.overshoot_pct, s.m.rise_s, s.m.settling_2pct_s, s.m.settling_1pct_s,

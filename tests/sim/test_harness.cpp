@@ -6,6 +6,7 @@
 #include <simavr/sim_avr.h>
 #include <simavr/sim_io.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -324,4 +325,55 @@ TEST(Scenario, PresetsFollowThePaper) {
         if (e.kind == Event::Kind::load_off) off = e.t == 6.0;
     }
     EXPECT_TRUE(on && off);
+}
+
+namespace {
+// An Intel HEX file with `bytes` at `address` (one data record per 16 bytes, then EOF).
+void write_hex(const std::string& path, uint16_t address, const std::vector<uint8_t>& bytes) {
+    std::ofstream f(path);
+    for (size_t i = 0; i < bytes.size(); i += 16) {
+        const size_t n = std::min<size_t>(16, bytes.size() - i);
+        const uint16_t a = uint16_t(address + i);
+        unsigned sum = unsigned(n) + (a >> 8) + (a & 0xFF);
+        char buf[16];
+        std::snprintf(buf, sizeof buf, ":%02X%04X00", unsigned(n), a);
+        f << buf;
+        for (size_t k = 0; k < n; ++k) {
+            std::snprintf(buf, sizeof buf, "%02X", bytes[i + k]);
+            f << buf;
+            sum += bytes[i + k];
+        }
+        std::snprintf(buf, sizeof buf, "%02X\n", (0x100 - (sum & 0xFF)) & 0xFF);
+        f << buf;
+    }
+    f << ":00000001FF\n";
+}
+}  // namespace
+
+TEST(Harness, StartsAtTheBootloaderAndLoadsHexImages) {
+    // A stand-in "bootloader" at 0x1C00 (BOOTSZ = 512 words) that jumps to the application: jmp 0.
+    const std::string boot = temp_path("boot.hex"), app = std::string(PROBE_ELF).substr(0, std::string(PROBE_ELF).size() - 3) + "hex";
+    write_hex(boot, 0x1C00, {0x0C, 0x94, 0x00, 0x00});
+    Board b(BoardOptions{app, boot, "", false});
+    EXPECT_EQ(b.sim().boot_address(), 0x1C00u);
+    std::vector<std::string> lines;
+    b.uart().on_line([&](double, const std::string& l) { lines.push_back(l); });
+    b.start();
+    EXPECT_EQ(b.sim().avr()->pc, 0x1C00u);
+    b.sim().run_for(0.05);
+    ASSERT_FALSE(lines.empty());
+    EXPECT_EQ(lines[0].substr(0, 13), "boot mcusr=01");  // the application from the .hex, via the jump
+    b.uart().send_line("hang", b.sim().time());  // a watchdog reset starts at the boot address again
+    b.sim().run_for(0.05);
+    ASSERT_GE(lines.size(), 2u);
+    EXPECT_EQ(lines.back().substr(0, 13), "boot mcusr=08");
+    std::remove(boot.c_str());
+}
+
+TEST(Harness, RefusesImagesThatCannotBeRight) {
+    const std::string boot = temp_path("boot0.hex");
+    write_hex(boot, 0x0000, {0x0C, 0x94, 0x00, 0x00});
+    EXPECT_THROW(Board(BoardOptions{PROBE_ELF, boot, "", false}), InputError);  // a bootloader at 0
+    EXPECT_THROW(Board(BoardOptions{"", "", "", false}), InputError);           // nothing to run
+    std::remove(boot.c_str());
 }
