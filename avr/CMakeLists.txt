@@ -23,3 +23,21 @@ set_target_properties(float_canary PROPERTIES SUFFIX ".elf" RUNTIME_OUTPUT_DIREC
 # Test image of the simavr harness (tests/sim).
 add_executable(harness_probe ${PSC_ROOT}/tests/sim/firmware/harness_probe.cpp)
 psc_avr_image(harness_probe)
+
+# The application firmware (issue 4, in progress). It does not fit the ATmega88 yet: today it is
+# compiled for the ATmega88 with every warning as an error (so it cannot rot), and linked for the
+# ATmega88 with enlarged memory regions only to measure its size against the budgets. When it fits, these become the
+# images build/fw/pscontrol.elf/.hex (and pscontrol_test.elf with PSC_TEST_HOOKS).
+set(PSCONTROL_SOURCES
+  app/control.cpp app/ee_writer.cpp app/event_log.cpp app/main.cpp app/sampler.cpp app/shell.cpp
+  app/store.cpp app/text.cpp
+  drivers/adc.cpp drivers/pwm.cpp drivers/reset_cause.cpp drivers/tick.cpp drivers/uart.cpp)
+add_library(pscontrol_app OBJECT ${PSCONTROL_SOURCES})
+target_link_libraries(pscontrol_app PRIVATE pscontrol)
+add_custom_target(pscontrol_size_probe ALL
+  COMMAND ${CMAKE_CXX_COMPILER} -mmcu=${AVR_MCU} -Os -flto -mcall-prologues -Wl,--gc-sections
+          -Wl,--defsym=__TEXT_REGION_LENGTH__=32768 -Wl,--defsym=__DATA_REGION_LENGTH__=65280
+          $<TARGET_OBJECTS:pscontrol_app> $<TARGET_FILE:pscontrol> -o ${FW_OUTPUT_DIR}/pscontrol-sizeprobe.elf
+  COMMAND ${AVR_SIZE} ${FW_OUTPUT_DIR}/pscontrol-sizeprobe.elf
+  COMMENT "pscontrol application: size against the 6 KB / 768 B budget (flash and RAM regions enlarged: not an image)"
+  DEPENDS pscontrol_app pscontrol COMMAND_EXPAND_LISTS VERBATIM)

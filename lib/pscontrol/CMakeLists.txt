@@ -3,5 +3,7 @@
 add_library(pscontrol STATIC
   src/coefficients.cpp
   src/controller.cpp
+  src/eeprom_layout.cpp
+  src/param_table.cpp
   src/params.cpp)
 target_include_directories(pscontrol PUBLIC include)

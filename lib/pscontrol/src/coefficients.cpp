@@ -22,11 +22,26 @@ constexpr uint32_t kHeadroom = (uint32_t(kInt32Max) - uint32_t(kSignalMaxQ16)) /
 constexpr int32_t kTermCap = int32_t(1) << 29;
 static_assert((uint64_t(kHeadroom) << 8) < uint64_t(kTermCap), "cap below headroom");
 
-// kp_milli * num * 2^shift / (1000 * den), rounded to nearest, or kTermCap if larger.
+// kp_milli * num * 2^shift / (1000 * den), rounded to nearest, or kTermCap if larger. 32-bit only (the
+// AVR's 64-bit division alone would cost 600 bytes): kp_milli * num fits 32 bits for every documented
+// range (kp <= 30000 with num = ts <= 10000 or td <= 100000), den * 1000 <= 10^9, and the quotient is
+// built bit by bit by restoring division while the shift is applied.
 int32_t term(uint16_t kp_milli, uint32_t num, uint32_t den, uint8_t shift) {
-    uint64_t n = (uint64_t(kp_milli) * num) << shift;
-    uint64_t q = div_round_u64(n, uint64_t(1000) * den);
-    return q >= uint64_t(kTermCap) ? kTermCap : int32_t(q);
+    const uint32_t a = uint32_t(kp_milli) * num;
+    const uint32_t d = 1000u * den;
+    uint32_t q = a / d, r = a % d;
+    if (q >= uint32_t(kTermCap)) return kTermCap;
+    while (shift--) {
+        q <<= 1;
+        r <<= 1;  // r < d <= 10^9 < 2^30: no overflow
+        if (r >= d) {
+            r -= d;
+            q |= 1;
+        }
+        if (q >= uint32_t(kTermCap)) return kTermCap;
+    }
+    if (r >= d - r) ++q;  // round half up: 2r >= d
+    return q >= uint32_t(kTermCap) ? kTermCap : int32_t(q);
 }
 
 // Q(frac) -> Q16, round half up (arithmetic shift: floor, the same on the host).
@@ -47,8 +62,6 @@ bool is_recursive(Algorithm a) { return a == Algorithm::bilinear_pi || a == Algo
 bool has_derivative(Algorithm a) { return a == Algorithm::euler_pid || a == Algorithm::bilinear_pid; }
 
 }  // namespace
-
-uint64_t div_round_u64(uint64_t num, uint64_t den) { return (num + den / 2) / den; }
 
 Status check(Algorithm a, const Coefficients& c) {
     uint32_t w = 0;

@@ -77,7 +77,4 @@ Status check_euler(const EulerCoefficients& c);
 // circle or a repeated root on it (the homogeneous solution would grow without bound).
 Status check_recursive(const RecursiveCoefficients& c);
 
-// The integer rounding primitive used above, exposed for tests: round(num / den), ties up, den > 0.
-uint64_t div_round_u64(uint64_t num, uint64_t den);
-
 }  // namespace pscontrol

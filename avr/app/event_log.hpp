@@ -1,0 +1,19 @@
+// The event log: reset causes, mode and parameter changes, saves, EEPROM errors, saturation. Every
+// event gets a sequence number and the sample index; it is queued in RAM and persisted into the EEPROM
+// ring (32 entries, oldest overwritten) by the non-blocking writer. `events` lists the ring, oldest first.
+#pragma once
+#include <stdint.h>
+
+#include "pscontrol/eeprom_layout.hpp"
+
+void events_init();                                    // reads the ring: continues its sequence
+void event(pscontrol::EventKind kind, uint8_t arg = 0);
+void events_note_sample(uint32_t n);  // the sample index events are stamped with
+void events_service();                                 // starts the next EEPROM write when the writer is idle
+bool events_pending();
+uint16_t events_lost();                                // RAM queue overflowed before they were persisted
+
+// Listing: events_list_begin(), then events_list_next() until false.
+void events_list_begin();
+bool events_list_next(pscontrol::Event& e);
+uint8_t events_count();  // valid entries in the ring

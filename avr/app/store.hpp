@@ -1,0 +1,21 @@
+// The parameter store: two EEPROM slots with a sequence number and a CRC-16 (layout in
+// lib/pscontrol/include/pscontrol/eeprom_layout.hpp). A save writes the older slot; a power cut at any
+// instant leaves the newer valid record untouched. Saves run in the background.
+#pragma once
+#include <stdint.h>
+
+#include "pscontrol/eeprom_layout.hpp"
+
+struct StoreState {
+    pscontrol::RecordStatus slot[2];
+    uint16_t seq[2];
+    int newest;  // -1: no valid record
+};
+
+StoreState store_scan();
+// Loads the newest valid record into p; false (p untouched) if there is none.
+bool store_load(pscontrol::ParamSet& p, StoreState& st);
+bool store_save_begin(const pscontrol::ParamSet& p);  // false if a save is already running
+// Drives a running save; returns true once when it has finished, with the result in ok/slot/seq.
+bool store_service(bool& ok, uint8_t& slot, uint16_t& seq);
+bool store_busy();

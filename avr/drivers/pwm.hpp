@@ -1,0 +1,14 @@
+// PWM into the RC: Timer1 fast PWM 10-bit (mode 7), prescaler 8, OC1A = PB1, T_OP = 1.024 ms. The output
+// is in counts 0..1024 of 5 V / 1024: 0 disconnects OC1A and drives PB1 low (0 V exactly), n > 0 sets
+// OCR1A = n - 1 (high for n of 1024 counts; 1024 is always high).
+// OCR1A is written only in the overflow interrupt, which matches the hardware's double buffering and
+// avoids simavr 1.6's mid-period restart defect. The value is written twice (v ^ 1, then v) because
+// simavr 1.6 ignores a change of the high byte alone in modes 5-7; on hardware the second write simply
+// wins before the next TOP.
+#pragma once
+#include <stdint.h>
+
+void pwm_init();
+// Any context; takes effect at the next PWM period.
+void pwm_set(uint16_t counts);
+uint16_t pwm_get();
