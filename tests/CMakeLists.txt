@@ -8,7 +8,9 @@ add_executable(unit_tests
   unit/test_laws_vs_reference.cpp
   unit/test_anti_windup_bumpless.cpp
   unit/test_closed_loop_reference.cpp
-  unit/test_psctl_design_cli.cpp)
+  unit/test_psctl_design_cli.cpp
+  unit/test_param_table.cpp
+  unit/test_eeprom_layout.cpp)
 target_link_libraries(unit_tests PRIVATE pscontrol psdesign GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE PSCTL_BIN="$<TARGET_FILE:psctl>")
 add_dependencies(unit_tests psctl)

@@ -59,10 +59,9 @@ const char* parse_result_text(ParseResult r) { return kParseText[uint8_t(r)]; }
 
 ParseResult parse_param(ParamId id, const char* text, int32_t& raw) {
     const ParamInfo p = param_info(id);
-    int32_t v = 0;
     if (p.decimals == kEnumeration) {
         char name[13];
-        for (v = p.min; v <= p.max; ++v) {
+        for (int32_t v = p.min; v <= p.max; ++v) {
             choice_name(id, v, name);
             if (strcmp(name, text) == 0) {
                 raw = v;
@@ -71,28 +70,24 @@ ParseResult parse_param(ParamId id, const char* text, int32_t& raw) {
         }
         return ParseResult::unknown_choice;
     }
-    // digits [ '.' digits ], at most `decimals` fraction digits, no sign, no exponent
-    const char* s = text;
-    if (*s < '0' || *s > '9') return ParseResult::bad_number;
-    uint8_t frac = 0;
+    // digits [ '.' digits ]: at most 7 integer and `decimals` fraction digits, no sign, no exponent
+    uint32_t v = 0;
+    uint8_t ints = 0, fracs = 0;
     bool dot = false;
-    for (; *s; ++s) {
-        if (*s == '.' && !dot) {
+    for (const char* s = text; *s; ++s) {
+        if (*s == '.' && !dot && ints) {
             dot = true;
-            continue;
+        } else if (*s >= '0' && *s <= '9') {
+            if (dot ? ++fracs > p.decimals : ++ints > 7) return ParseResult::bad_number;
+            v = v * 10 + uint8_t(*s - '0');
+        } else {
+            return ParseResult::bad_number;
         }
-        if (*s < '0' || *s > '9') return ParseResult::bad_number;
-        if (dot && ++frac > p.decimals) return ParseResult::bad_number;
-        if (v > 100000000) return ParseResult::out_of_range;  // stop before int32 overflows
-        v = v * 10 + (*s - '0');
     }
-    if (dot && frac == 0) return ParseResult::bad_number;  // "1." is a typo
-    for (; frac < p.decimals; ++frac) {
-        if (v > 100000000) return ParseResult::out_of_range;
-        v *= 10;
-    }
-    if (v < p.min || v > p.max) return ParseResult::out_of_range;
-    raw = v;
+    if (!ints || (dot && !fracs)) return ParseResult::bad_number;  // "", ".5", "1."
+    while (fracs++ < p.decimals) v *= 10;
+    if (int32_t(v) < p.min || int32_t(v) > p.max) return ParseResult::out_of_range;
+    raw = int32_t(v);
     return ParseResult::ok;
 }
 
@@ -102,21 +97,18 @@ uint8_t format_param(ParamId id, int32_t raw, char* buf) {
         if (!choice_name(id, raw, buf)) strcpy(buf, "?");
         return uint8_t(strlen(buf));
     }
-    // raw >= 0 always (every range starts at 0 or above)
-    char digits[12];
+    // digits right to left, the point after `decimals` of them (every range starts at 0 or above)
+    char tmp[16];
     uint8_t n = 0;
-    uint32_t u = uint32_t(raw < 0 ? 0 : raw);
-    do {
-        digits[n++] = char('0' + u % 10);
+    uint32_t u = uint32_t(raw);
+    while (u || n <= p.decimals) {
+        if (n == p.decimals && n) tmp[n++] = '.';
+        tmp[n++] = char('0' + u % 10);
         u /= 10;
-    } while (u || n <= p.decimals);
-    uint8_t len = 0;
-    while (n) {
-        if (n == p.decimals) buf[len++] = '.';
-        buf[len++] = digits[--n];
     }
-    buf[len] = 0;
-    return len;
+    for (uint8_t i = 0; i < n; ++i) buf[i] = tmp[n - 1 - i];
+    buf[n] = 0;
+    return n;
 }
 
 void default_params(ParamSet& s) {
