@@ -5,6 +5,8 @@
 #include "sampler.hpp"
 #include "text.hpp"
 
+#include <avr/pgmspace.h>
+
 using namespace pscontrol;
 
 namespace {
@@ -38,28 +40,24 @@ bool is_law(ParamId id) {
 
 void data_line(const Sample& s, int16_t w, int16_t u) {
     // n, w, y, m, e in mV, mode, saturation: label:value pairs (Arduino Serial Plotter, <= 8)
-    char line[64];
-    char* p = line;
     const int16_t w_mv = int16_t(counts_to_mv(w)), y_mv = int16_t(counts_to_mv(s.y));
-    p = put_str(p, "n:");
-    p = put_u32(p, s.n);
-    p = put_str(p, ",w:");
-    p = put_u32(p, uint16_t(w_mv));
-    p = put_str(p, ",y:");
-    p = put_u32(p, uint16_t(y_mv));
-    p = put_str(p, ",m:");
-    p = put_u32(p, counts_to_mv(u));
-    p = put_str(p, ",e:");
-    p = put_i32(p, w_mv - y_mv);
-    p = put_str(p, ",mode:");
-    *p++ = g_ctl.mode() == Mode::automatic ? '1' : '0';
-    p = put_str(p, ",sat:");
-    p = put_i32(p, g_ctl.saturation());
-    *p++ = '\r';
-    *p++ = '\n';
-    *p = 0;
-    // never delays control: written whole or not at all, leaving room for command replies
-    if (uart_tx_free() < uint8_t(p - line) + 120 || !uart_write(line)) ++g_log_dropped;
+    line_begin();
+    line_P(PSTR("n:"));
+    line_u(s.n);
+    line_P(PSTR(",w:"));
+    line_u(uint16_t(w_mv));
+    line_P(PSTR(",y:"));
+    line_u(uint16_t(y_mv));
+    line_P(PSTR(",m:"));
+    line_u(counts_to_mv(u));
+    line_P(PSTR(",e:"));
+    line_i(w_mv - y_mv);
+    line_P(PSTR(",mode:"));
+    line_c(g_ctl.mode() == Mode::automatic ? '1' : '0');
+    line_P(PSTR(",sat:"));
+    line_i(g_ctl.saturation());
+    // never delays control: whole or not at all, and only with room left for a command reply
+    if (uart_tx_free() < 2 * kLineMax || !line_send()) ++g_log_dropped;
 }
 }  // namespace
 

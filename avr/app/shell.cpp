@@ -15,46 +15,53 @@ using namespace pscontrol;
 
 namespace {
 
-constexpr uint8_t kLineMax = 64;
-constexpr uint8_t kReplyRoom = 130;  // a reply is only started when this much TX space is free
+constexpr uint8_t kInputMax = 64;
 
-char g_line[kLineMax + 1];
+char g_in[kInputMax + 1];
 uint8_t g_len;
-bool g_overlong, g_bad_char;
-bool g_listing;
-char g_reply[kReplyRoom];
+bool g_overlong, g_bad_char, g_listing;
 
-bool reply(const char* text) { return uart_write(text); }
+// Commands, in the order of the switch in run(); "\0"-separated in flash.
+enum Cmd : uint8_t { c_get, c_set, c_mode, c_status, c_save, c_load, c_defaults, c_events, c_log, c_version,
+                     c_help, c_boot, c_none };
+const char kCommands[] PROGMEM =
+    "get\0set\0mode\0status\0save\0load\0defaults\0events\0log\0version\0help\0boot\0";
 
-void reply_err_P(const char* reason) {
-    char* p = put_str_P(g_reply, PSTR("err "));
-    p = put_str_P(p, reason);
-    p = put_str_P(p, PSTR("\r\n"));
-    *p = 0;
-    reply(g_reply);
+uint8_t lookup(const char* word, const char* table, uint8_t count) {
+    const char* t = table;
+    for (uint8_t i = 0; i < count; ++i) {
+        if (strcmp_P(word, t) == 0) return i;
+        t += strlen_P(t) + 1;
+    }
+    return count;
 }
 
-void reply_err(const char* reason) {
-    char* p = put_str_P(g_reply, PSTR("err "));
-    p = put_str(p, reason);
-    p = put_str_P(p, PSTR("\r\n"));
-    *p = 0;
-    reply(g_reply);
+void ok() {
+    line_begin();
+    line_P(PSTR("ok"));
 }
 
-char* put_param(char* p, ParamId id) {
-    const ParamInfo info = param_info(id);
-    p = put_str(p, info.name);
-    *p++ = '=';
+void err(const char* flash_reason) {
+    line_begin();
+    line_P(PSTR("err "));
+    line_P(flash_reason);
+    line_send();
+}
+
+void err_ram(const char* reason) {
+    line_begin();
+    line_P(PSTR("err "));
+    line_s(reason);
+    line_send();
+}
+
+void put_param(ParamId id) {
+    line_c(' ');
+    line_s(param_info(id).name);
+    line_c('=');
     char v[16];
     format_param(id, control_params().get(id), v);
-    return put_str(p, v);
-}
-
-void reply_line(char* end) {
-    end = put_str_P(end, PSTR("\r\n"));
-    *end = 0;
-    reply(g_reply);
+    line_s(v);
 }
 
 char* next_word(char*& s) {
@@ -66,76 +73,44 @@ char* next_word(char*& s) {
     return w;
 }
 
-const char* reset_name() {
-    const uint8_t f = reset_flags();
-    if (f & 0x01) return "power-on";
-    if (f & 0x04) return "brown-out";
-    if (f & 0x02) return "external";
-    if (f & 0x08) return "watchdog";
-    return "unknown";
-}
-
-void cmd_get(const char* name) {
-    char* p = put_str_P(g_reply, PSTR("ok"));
-    if (name) {
-        ParamId id;
-        if (!find_param(name, id)) return reply_err_P(PSTR("unknown parameter"));
-        *p++ = ' ';
-        p = put_param(p, id);
-    } else {
-        for (uint8_t i = 0; i < kParamCount; ++i) {
-            *p++ = ' ';
-            p = put_param(p, ParamId(i));
-        }
-    }
-    reply_line(p);
-}
-
-void cmd_set(const char* name, const char* value) {
+void set_param(const char* name, const char* value) {
     ParamId id;
-    if (!name || !value) return reply_err_P(PSTR("missing argument"));
-    if (!find_param(name, id)) return reply_err_P(PSTR("unknown parameter"));
+    if (!find_param(name, id)) return err(PSTR("unknown parameter"));
     int32_t raw;
     const ParseResult r = parse_param(id, value, raw);
-    if (r != ParseResult::ok) return reply_err(parse_result_text(r));
-    if (const char* err = control_set(id, raw)) return reply_err(err);
-    char* p = put_str_P(g_reply, PSTR("ok "));
-    reply_line(put_param(p, id));
+    if (r != ParseResult::ok) return err_ram(parse_result_text(r));
+    if (const char* e = control_set(id, raw)) return err_ram(e);
+    ok();
+    put_param(id);
+    line_send();
 }
 
-void cmd_status() {
+void status() {
     const ControlStatus s = control_status();
-    char v[16];
-    char* p = put_str_P(g_reply, PSTR("ok mode="));
-    p = put_str_P(p, s.mode == Mode::automatic ? PSTR("auto") : PSTR("manual"));
-    p = put_str_P(p, PSTR(" algo="));
-    format_param(ParamId::algo, control_params().get(ParamId::algo), v);
-    p = put_str(p, v);
-    p = put_str_P(p, PSTR(" w_mV="));
-    p = put_u32(p, counts_to_mv(s.w));
-    p = put_str_P(p, PSTR(" y_mV="));
-    p = put_u32(p, counts_to_mv(s.y));
-    p = put_str_P(p, PSTR(" m_mV="));
-    p = put_u32(p, counts_to_mv(s.u));
-    p = put_str_P(p, PSTR(" sat="));
-    p = put_i32(p, s.sat);
-    p = put_str_P(p, PSTR(" n="));
-    p = put_u32(p, s.n);
-    p = put_str_P(p, PSTR(" rx_drop="));
-    p = put_u32(p, uart_rx_dropped());
-    p = put_str_P(p, PSTR(" tx_drop="));
-    p = put_u32(p, uart_tx_dropped());
-    p = put_str_P(p, PSTR(" reset="));
-    p = put_str(p, reset_name());
-    reply_line(p);
-}
-
-void cmd_events() {
-    char* p = put_str_P(g_reply, PSTR("ok events="));
-    p = put_u32(p, events_count());
-    reply_line(p);
-    events_list_begin();
-    g_listing = true;
+    ok();
+    put_param(ParamId::mode);
+    put_param(ParamId::algo);
+    line_P(PSTR(" w_mV="));
+    line_u(counts_to_mv(s.w));
+    line_P(PSTR(" y_mV="));
+    line_u(counts_to_mv(s.y));
+    line_P(PSTR(" m_mV="));
+    line_u(counts_to_mv(s.u));
+    line_P(PSTR(" sat="));
+    line_i(s.sat);
+    line_P(PSTR(" n="));
+    line_u(s.n);
+    line_P(PSTR(" rx_drop="));
+    line_u(uart_rx_dropped());
+    line_P(PSTR(" tx_drop="));
+    line_u(uart_tx_dropped());
+    line_P(PSTR(" log_drop="));
+    line_u(s.log_dropped);
+    line_P(PSTR(" reset="));
+    const uint8_t f = reset_flags();
+    line_P(f & 0x01 ? PSTR("power-on") : f & 0x04 ? PSTR("brown-out") : f & 0x02 ? PSTR("external")
+                                                                   : f & 0x08 ? PSTR("watchdog") : PSTR("unknown"));
+    line_send();
 }
 
 void list_more() {
@@ -147,102 +122,129 @@ void list_more() {
         }
         char name[16];
         event_name_copy(e.kind, name);
-        char* p = put_str_P(g_reply, PSTR("ev seq="));
-        p = put_u32(p, e.seq);
-        p = put_str_P(p, PSTR(" n="));
-        p = put_u32(p, e.sample);
-        *p++ = ' ';
-        p = put_str(p, name);
+        line_begin();
+        line_P(PSTR("ev seq="));
+        line_u(e.seq);
+        line_P(PSTR(" n="));
+        line_u(e.sample);
+        line_c(' ');
+        line_s(name);
         if (e.kind == EventKind::param_changed) {
-            *p++ = ' ';
-            p = put_str(p, param_info(ParamId(e.arg < kParamCount ? e.arg : 0)).name);
-        } else if (e.kind == EventKind::saved || e.kind == EventKind::loaded || e.kind == EventKind::eeprom_corrupt) {
-            p = put_str_P(p, PSTR(" arg="));
-            p = put_u32(p, e.arg);
+            line_c(' ');
+            line_s(param_info(ParamId(e.arg < kParamCount ? e.arg : 0)).name);
+        } else if (e.arg) {
+            line_P(PSTR(" arg="));
+            line_u(e.arg);
         }
-        reply_line(p);
+        line_send();
     }
 }
 
-void cmd_load() {
-    ParamSet p;
-    StoreState st;
-    if (!store_load(p, st)) return reply_err_P(PSTR("no valid record"));
-    if (const char* err = control_replace(p)) return reply_err(err);
-    event(EventKind::loaded, uint8_t(st.newest));
-    char* o = put_str_P(g_reply, PSTR("ok loaded slot="));
-    o = put_u32(o, uint32_t(st.newest));
-    o = put_str_P(o, PSTR(" seq="));
-    reply_line(put_u32(o, st.seq[st.newest]));
-}
-
-void cmd_log(const char* a, const char* b) {
-    if (!a) return reply_err_P(PSTR("missing argument"));
-    uint16_t every;
-    if (!strcmp_P(a, PSTR("on"))) {
-        every = 1;
-    } else if (!strcmp_P(a, PSTR("off"))) {
-        every = 0;
-    } else if (!strcmp_P(a, PSTR("every"))) {
-        if (!b) return reply_err_P(PSTR("missing argument"));
-        uint32_t n = 0;
-        for (const char* c = b; *c; ++c) {
-            if (*c < '0' || *c > '9' || n > 100000) return reply_err_P(PSTR("bad number"));
-            n = n * 10 + uint32_t(*c - '0');
-        }
-        if (!*b) return reply_err_P(PSTR("bad number"));
-        if (n < 1 || n > 10000) return reply_err_P(PSTR("out of range"));
-        every = uint16_t(n);
-    } else {
-        return reply_err_P(PSTR("expected on, off or every N"));
+bool parse_count(const char* s, uint16_t& n) {
+    uint32_t v = 0;
+    if (!*s) return false;
+    for (; *s; ++s) {
+        if (*s < '0' || *s > '9' || v > 10000) return false;
+        v = v * 10 + uint8_t(*s - '0');
     }
-    control_set_log_every(every);
-    char* p = put_str_P(g_reply, PSTR("ok log every="));
-    reply_line(put_u32(p, every));
+    n = uint16_t(v);
+    return v >= 1 && v <= 10000;
 }
 
 void run(char* line) {
     char* s = line;
-    char* cmd = next_word(s);
-    if (!cmd) return;  // empty line: no reply
+    char* word = next_word(s);
+    if (!word) return;  // an empty line gets no reply
     char* a = next_word(s);
     char* b = next_word(s);
-    if (next_word(s)) return reply_err_P(PSTR("too many arguments"));
-    if (!strcmp_P(cmd, PSTR("get"))) {
-        if (b) return reply_err_P(PSTR("too many arguments"));
-        cmd_get(a);
-    } else if (!strcmp_P(cmd, PSTR("set"))) {
-        cmd_set(a, b);
-    } else if (!strcmp_P(cmd, PSTR("mode"))) {
-        if (!a) return reply_err_P(PSTR("missing argument"));
-        if (b) return reply_err_P(PSTR("too many arguments"));
-        cmd_set("mode", a);
-    } else if (!strcmp_P(cmd, PSTR("status"))) {
-        cmd_status();
-    } else if (!strcmp_P(cmd, PSTR("save"))) {
-        if (!store_save_begin(control_params())) return reply_err_P(PSTR("busy"));
-        // the "ok saved" reply follows when the record is written and verified (see shell_service)
-    } else if (!strcmp_P(cmd, PSTR("load"))) {
-        cmd_load();
-    } else if (!strcmp_P(cmd, PSTR("defaults"))) {
-        ParamSet p;
-        default_params(p);
-        if (const char* err = control_replace(p)) return reply_err(err);
-        event(EventKind::defaults);
-        reply("ok defaults\r\n");
-    } else if (!strcmp_P(cmd, PSTR("events"))) {
-        cmd_events();
-    } else if (!strcmp_P(cmd, PSTR("log"))) {
-        cmd_log(a, b);
-    } else if (!strcmp_P(cmd, PSTR("version"))) {
-        reply_line(put_str_P(put_str_P(g_reply, PSTR("ok pscontrol ")), PSTR(PSCONTROL_VERSION)));
-    } else if (!strcmp_P(cmd, PSTR("help"))) {
-        reply_line(put_str_P(g_reply, PSTR("ok commands: help version status get [NAME] set NAME VALUE mode auto|manual "
-                                           "save load defaults events log on|off|every N boot")));
-    } else if (!strcmp_P(cmd, PSTR("boot"))) {
-        reply_err_P(PSTR("no bootloader in this build"));
-    } else {
-        reply_err_P(PSTR("unknown command"));
+    if (next_word(s)) return err(PSTR("too many arguments"));
+    const uint8_t cmd = lookup(word, kCommands, c_none);
+    const bool needs_a = cmd == c_set || cmd == c_mode || cmd == c_log;
+    if (needs_a && !a) return err(PSTR("missing argument"));
+    if (cmd == c_set && !b) return err(PSTR("missing argument"));
+    if (b && cmd != c_set && cmd != c_log) return err(PSTR("too many arguments"));
+    if (a && !needs_a && cmd != c_get && cmd != c_none) return err(PSTR("too many arguments"));
+    switch (cmd) {
+        case c_get:
+            if (a) {
+                ParamId id;
+                if (!find_param(a, id)) return err(PSTR("unknown parameter"));
+                ok();
+                put_param(id);
+            } else {
+                ok();
+                for (uint8_t i = 0; i < kParamCount; ++i) put_param(ParamId(i));
+            }
+            line_send();
+            return;
+        case c_set: return set_param(a, b);
+        case c_mode: return set_param("mode", a);
+        case c_status: return status();
+        case c_save:
+            // "ok saved" follows when the record is written and verified (shell_service)
+            if (!store_save_begin(control_params())) err(PSTR("busy"));
+            return;
+        case c_load: {
+            ParamSet p;
+            StoreState st;
+            if (!store_load(p, st)) return err(PSTR("no valid record"));
+            if (const char* e = control_replace(p)) return err_ram(e);
+            event(EventKind::loaded, uint8_t(st.newest));
+            ok();
+            line_P(PSTR(" loaded slot="));
+            line_u(uint8_t(st.newest));
+            line_P(PSTR(" seq="));
+            line_u(st.seq[st.newest]);
+            line_send();
+            return;
+        }
+        case c_defaults: {
+            ParamSet p;
+            default_params(p);
+            if (const char* e = control_replace(p)) return err_ram(e);
+            event(EventKind::defaults);
+            ok();
+            line_P(PSTR(" defaults"));
+            line_send();
+            return;
+        }
+        case c_events:
+            ok();
+            line_P(PSTR(" events="));
+            line_u(events_count());
+            line_send();
+            events_list_begin();
+            g_listing = true;
+            return;
+        case c_log: {
+            uint16_t every;
+            if (!strcmp_P(a, PSTR("on")) && !b) every = 1;
+            else if (!strcmp_P(a, PSTR("off")) && !b) every = 0;
+            else if (!strcmp_P(a, PSTR("every")) && b) {
+                if (!parse_count(b, every)) return err(PSTR("bad count (1..10000)"));
+            } else {
+                return err(PSTR("expected on, off or every N"));
+            }
+            control_set_log_every(every);
+            ok();
+            line_P(PSTR(" log every="));
+            line_u(every);
+            line_send();
+            return;
+        }
+        case c_version:
+            ok();
+            line_P(PSTR(" pscontrol " PSCONTROL_VERSION));
+            line_send();
+            return;
+        case c_help:
+            ok();
+            line_P(PSTR(" help version status get [NAME] set NAME VALUE mode auto|manual save load defaults "
+                        "events log on|off|every N boot"));
+            line_send();
+            return;
+        case c_boot: return err(PSTR("no bootloader in this build"));
+        default: return err(PSTR("unknown command"));
     }
 }
 
@@ -251,40 +253,40 @@ void run(char* line) {
 void shell_init() { g_len = 0; }
 
 void shell_service() {
-    bool ok;
+    bool saved;
     uint8_t slot;
     uint16_t seq;
-    if (store_service(ok, slot, seq)) {
-        if (ok) {
-            event(EventKind::saved, slot);
-            char* p = put_str_P(g_reply, PSTR("ok saved slot="));
-            p = put_u32(p, slot);
-            p = put_str_P(p, PSTR(" seq="));
-            reply_line(put_u32(p, seq));
+    if (store_service(saved, slot, seq)) {
+        if (!saved) {
+            err(PSTR("save failed (EEPROM did not verify)"));
         } else {
-            reply_err_P(PSTR("save failed (EEPROM did not verify)"));
+            event(EventKind::saved, slot);
+            ok();
+            line_P(PSTR(" saved slot="));
+            line_u(slot);
+            line_P(PSTR(" seq="));
+            line_u(seq);
+            line_send();
         }
     }
     list_more();
-    // Take input only while a reply would fit: the RX buffer waits (and drops, counted, on a flood).
+    // Input is taken only while a whole reply fits: the RX buffer waits (and drops, counted, on a flood).
     char c;
-    while (!g_listing && uart_tx_free() >= kReplyRoom && uart_get(c)) {
+    while (!g_listing && uart_tx_free() >= kLineMax + 2 && uart_get(c)) {
         if (c == '\n' || c == '\r') {
-            if (g_overlong) {
-                reply_err_P(PSTR("line too long"));
-            } else if (g_bad_char) {
-                reply_err_P(PSTR("bad character"));
-            } else {
-                g_line[g_len] = 0;
-                run(g_line);
+            if (g_overlong) err(PSTR("line too long"));
+            else if (g_bad_char) err(PSTR("bad character"));
+            else {
+                g_in[g_len] = 0;
+                run(g_in);
             }
             g_len = 0;
             g_overlong = g_bad_char = false;
-        } else if (g_len >= kLineMax) {
-            g_overlong = true;  // keep discarding until the end of the line
+        } else if (g_len >= kInputMax) {
+            g_overlong = true;  // discard the rest of the line
         } else {
             if (uint8_t(c) < 0x20 || uint8_t(c) > 0x7E) g_bad_char = true;
-            g_line[g_len++] = c;
+            g_in[g_len++] = c;
         }
     }
 }

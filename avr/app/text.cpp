@@ -2,31 +2,48 @@
 
 #include <avr/pgmspace.h>
 
-char* put_u32(char* p, uint32_t v) {
+#include "../drivers/uart.hpp"
+
+namespace {
+char g_line[kLineMax + 3];
+uint8_t g_n;
+}  // namespace
+
+void line_begin() { g_n = 0; }
+
+void line_c(char c) {
+    if (g_n < kLineMax) g_line[g_n++] = c;
+}
+
+void line_P(const char* s) {
+    for (char c; (c = char(pgm_read_byte(s))) != 0; ++s) line_c(c);
+}
+
+void line_s(const char* s) {
+    while (*s) line_c(*s++);
+}
+
+void line_u(uint32_t v) {
     char d[10];
     uint8_t n = 0;
     do {
         d[n++] = char('0' + v % 10);
         v /= 10;
     } while (v);
-    while (n) *p++ = d[--n];
-    return p;
+    while (n) line_c(d[--n]);
 }
 
-char* put_i32(char* p, int32_t v) {
+void line_i(int32_t v) {
     if (v < 0) {
-        *p++ = '-';
-        return put_u32(p, uint32_t(-v));
+        line_c('-');
+        v = -v;
     }
-    return put_u32(p, uint32_t(v));
+    line_u(uint32_t(v));
 }
 
-char* put_str(char* p, const char* s) {
-    while (*s) *p++ = *s++;
-    return p;
-}
-
-char* put_str_P(char* p, const char* s) {
-    for (char c; (c = char(pgm_read_byte(s))) != 0; ++s) *p++ = c;
-    return p;
+bool line_send() {
+    g_line[g_n] = '\r';
+    g_line[g_n + 1] = '\n';
+    g_line[g_n + 2] = 0;
+    return uart_write(g_line);
 }

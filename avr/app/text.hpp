@@ -1,11 +1,19 @@
-// Tiny number formatting for replies and data lines (no printf: it would cost 1.5 KB of flash).
+// Building one line of text for the UART with as little code as possible (no printf: it would cost
+// 1.5 KB of flash): a single line buffer and a cursor, appended to by these calls.
 #pragma once
 #include <stdint.h>
 
-char* put_u32(char* p, uint32_t v);  // writes decimal digits, returns the end (no terminator)
-char* put_i32(char* p, int32_t v);
-char* put_str(char* p, const char* s);
-char* put_str_P(char* p, const char* flash_s);
+void line_begin();
+void line_P(const char* flash_s);  // a string in flash
+void line_s(const char* s);        // a string in RAM
+void line_c(char c);
+void line_u(uint32_t v);           // decimal
+void line_i(int32_t v);
+// Ends the line (CR LF) and queues it whole; false (nothing queued) if it does not fit.
+bool line_send();
+// How much TX space a line needs to be started by the shell (replies have priority over data lines).
+constexpr uint8_t kLineMax = 120;
+
 // counts of 5 V / 1024 <-> millivolts, rounded
 inline uint16_t counts_to_mv(int32_t c) { return uint16_t((c * 5000 + 512) / 1024); }
 inline int16_t mv_to_counts(int32_t mv) { return int16_t((mv * 1024 + 2500) / 5000); }
