@@ -12,6 +12,7 @@ add_executable(unit_tests
   unit/test_param_table.cpp
   unit/test_eeprom_layout.cpp)
 target_link_libraries(unit_tests PRIVATE pscontrol psdesign GTest::gtest_main)
+target_include_directories(unit_tests PRIVATE support)
 target_compile_definitions(unit_tests PRIVATE PSCTL_BIN="$<TARGET_FILE:psctl>")
 add_dependencies(unit_tests psctl)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 30)

@@ -1,6 +1,7 @@
 # Harness tests: plants against closed forms; the harness with the probe image in simavr; the CLI.
 add_executable(sim_tests test_plants.cpp test_harness.cpp test_pssim_cli.cpp)
 target_link_libraries(sim_tests PRIVATE pssim GTest::gtest_main)
+target_include_directories(sim_tests PRIVATE ../support)
 target_compile_definitions(sim_tests PRIVATE PROBE_ELF="${FW_OUTPUT_DIR}/harness_probe.elf"
                                              PSSIM_BIN="$<TARGET_FILE:pssim_cli>")
 add_dependencies(sim_tests avr_images pssim_cli)

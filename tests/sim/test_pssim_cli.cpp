@@ -5,27 +5,17 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+
+#include "run_command.hpp"
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
 
 namespace {
 
-struct Result {
-    int status;
-    std::string out;
-};
+using Result = testsupport::CommandResult;
 
-Result pssim(const std::string& args) {
-    const std::string cmd = std::string(PSSIM_BIN) + " " + args + " 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    std::string out;
-    char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-    const int st = pclose(p);
-    return {WEXITSTATUS(st), out};
-}
+Result pssim(const std::string& args) { return testsupport::run_command(std::string(PSSIM_BIN) + " " + args); }
 
 std::string probe() { return std::string("--firmware ") + PROBE_ELF; }
 

@@ -4,25 +4,16 @@
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
+
+#include "run_command.hpp"
 #include <string>
 
 namespace {
 
-struct Result {
-    int status;
-    std::string out;
-};
+using Result = testsupport::CommandResult;
 
-Result run(const std::string& args) {
-    const std::string cmd = std::string(PSCTL_BIN) + " " + args + " 2>/dev/null";
-    std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
-    std::string out;
-    char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p.get())) > 0) out.append(buf, n);
-    const int status = pclose(p.release());
-    return {WEXITSTATUS(status), out};
-}
+// stdout only: the JSON tests parse what psctl printed there
+Result run(const std::string& args) { return testsupport::run_command(std::string(PSCTL_BIN) + " " + args, false); }
 
 }  // namespace
 
