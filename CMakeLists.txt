@@ -23,6 +23,17 @@ ExternalProject_Add(avr_images
              -DCMAKE_BUILD_TYPE=MinSizeRel
   BUILD_ALWAYS ON
   INSTALL_COMMAND "")
+# The application on the 16 KB ATmega168 (same peripherals) for simulation while it is too big for the
+# ATmega88 (issue 4): build/fw/pscontrol-atmega168.elf.
+ExternalProject_Add(avr_dev_images
+  SOURCE_DIR ${CMAKE_SOURCE_DIR}/avr
+  BINARY_DIR ${CMAKE_BINARY_DIR}/avr-build-atmega168
+  CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${CMAKE_SOURCE_DIR}/cmake/avr-gcc.cmake
+             -DFW_OUTPUT_DIR=${FW_OUTPUT_DIR}
+             -DCMAKE_BUILD_TYPE=MinSizeRel
+             -DAVR_MCU=atmega168
+  BUILD_ALWAYS ON
+  INSTALL_COMMAND "")
 
 add_subdirectory(lib/pscontrol)
 add_subdirectory(lib/psdesign)

@@ -10,34 +10,53 @@ include(${PSC_ROOT}/cmake/avr-image.cmake)
 
 add_subdirectory(${PSC_ROOT}/lib/pscontrol ${CMAKE_BINARY_DIR}/pscontrol)
 
-# Cycle and flash benchmark of the five laws, and cross-check of the AVR build against the host build.
-add_executable(controller_bench bench/controller_bench.cpp)
-target_include_directories(controller_bench PRIVATE ${PSC_ROOT}/tests/bench)
-target_link_libraries(controller_bench PRIVATE pscontrol)
-psc_avr_image(controller_bench)
+if(AVR_MCU STREQUAL "atmega88")
+  # Cycle and flash benchmark of the five laws, and cross-check of the AVR build against the host build.
+  add_executable(controller_bench bench/controller_bench.cpp)
+  target_include_directories(controller_bench PRIVATE ${PSC_ROOT}/tests/bench)
+  target_link_libraries(controller_bench PRIVATE pscontrol)
+  psc_avr_image(controller_bench)
 
-# Links floats on purpose (see the file); checked by the test float_check_rejects_soft_float.
-add_executable(float_canary tests/float_canary.cpp)
-set_target_properties(float_canary PROPERTIES SUFFIX ".elf" RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/canary)
+  # Links floats on purpose (see the file); checked by the test float_check_rejects_soft_float.
+  add_executable(float_canary tests/float_canary.cpp)
+  set_target_properties(float_canary PROPERTIES SUFFIX ".elf" RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/canary)
 
-# Test image of the simavr harness (tests/sim).
-add_executable(harness_probe ${PSC_ROOT}/tests/sim/firmware/harness_probe.cpp)
-psc_avr_image(harness_probe)
+  # Test image of the simavr harness (tests/sim).
+  add_executable(harness_probe ${PSC_ROOT}/tests/sim/firmware/harness_probe.cpp)
+  psc_avr_image(harness_probe)
 
-# The application firmware (issue 4, in progress). It does not fit the ATmega88 yet: today it is
-# compiled for the ATmega88 with every warning as an error (so it cannot rot), and linked for the
-# ATmega88 with enlarged memory regions only to measure its size against the budgets. When it fits, these become the
-# images build/fw/pscontrol.elf/.hex (and pscontrol_test.elf with PSC_TEST_HOOKS).
-set(PSCONTROL_SOURCES
-  app/control.cpp app/ee_writer.cpp app/event_log.cpp app/main.cpp app/sampler.cpp app/shell.cpp
-  app/store.cpp app/text.cpp
-  drivers/adc.cpp drivers/pwm.cpp drivers/reset_cause.cpp drivers/tick.cpp drivers/uart.cpp)
-add_library(pscontrol_app OBJECT ${PSCONTROL_SOURCES})
-target_link_libraries(pscontrol_app PRIVATE pscontrol)
-add_custom_target(pscontrol_size_probe ALL
-  COMMAND ${CMAKE_CXX_COMPILER} -mmcu=${AVR_MCU} -Os -flto -mcall-prologues -Wl,--gc-sections
-          -Wl,--defsym=__TEXT_REGION_LENGTH__=32768 -Wl,--defsym=__DATA_REGION_LENGTH__=65280
-          $<TARGET_OBJECTS:pscontrol_app> $<TARGET_FILE:pscontrol> -o ${FW_OUTPUT_DIR}/pscontrol-sizeprobe.elf
-  COMMAND ${AVR_SIZE} ${FW_OUTPUT_DIR}/pscontrol-sizeprobe.elf
-  COMMENT "pscontrol application: size against the 6 KB / 768 B budget (flash and RAM regions enlarged: not an image)"
-  DEPENDS pscontrol_app pscontrol COMMAND_EXPAND_LISTS VERBATIM)
+  # The application firmware (issue 4, in progress). It does not fit the ATmega88 yet: today it is
+  # compiled for the ATmega88 with every warning as an error (so it cannot rot), and linked for the
+  # ATmega88 with enlarged memory regions only to measure its size against the budgets. When it fits, these become the
+  # images build/fw/pscontrol.elf/.hex (and pscontrol_test.elf with PSC_TEST_HOOKS).
+  set(PSCONTROL_SOURCES
+    app/control.cpp app/ee_writer.cpp app/event_log.cpp app/main.cpp app/sampler.cpp app/shell.cpp
+    app/store.cpp app/text.cpp
+    drivers/adc.cpp drivers/pwm.cpp drivers/reset_cause.cpp drivers/tick.cpp drivers/uart.cpp)
+  add_library(pscontrol_app OBJECT ${PSCONTROL_SOURCES})
+  target_link_libraries(pscontrol_app PRIVATE pscontrol)
+  add_custom_target(pscontrol_size_probe ALL
+    COMMAND ${CMAKE_CXX_COMPILER} -mmcu=${AVR_MCU} -Os -flto -mcall-prologues -Wl,--gc-sections
+            -Wl,--defsym=__TEXT_REGION_LENGTH__=32768 -Wl,--defsym=__DATA_REGION_LENGTH__=65280
+            $<TARGET_OBJECTS:pscontrol_app> $<TARGET_FILE:pscontrol> -o ${FW_OUTPUT_DIR}/pscontrol-sizeprobe.elf
+    COMMAND ${AVR_SIZE} ${FW_OUTPUT_DIR}/pscontrol-sizeprobe.elf
+    COMMENT "pscontrol application: size against the 6 KB / 768 B budget (flash and RAM regions enlarged: not an image)"
+    DEPENDS pscontrol_app pscontrol COMMAND_EXPAND_LISTS VERBATIM)
+else()
+  # A development build of the application for a pin- and register-compatible part with more flash
+  # (ATmega168: 16 KB): it lets the firmware run in simavr while its size is brought down to the
+  # ATmega88's budget. Not a product image.
+  set(PSCONTROL_SOURCES
+    app/control.cpp app/ee_writer.cpp app/event_log.cpp app/main.cpp app/sampler.cpp app/shell.cpp
+    app/store.cpp app/text.cpp
+    drivers/adc.cpp drivers/pwm.cpp drivers/reset_cause.cpp drivers/tick.cpp drivers/uart.cpp)
+  add_executable(pscontrol_dev ${PSCONTROL_SOURCES})
+  set_target_properties(pscontrol_dev PROPERTIES OUTPUT_NAME pscontrol-${AVR_MCU})
+  target_link_libraries(pscontrol_dev PRIVATE pscontrol)
+  psc_avr_image(pscontrol_dev)
+  add_executable(pscontrol_dev_test ${PSCONTROL_SOURCES})
+  set_target_properties(pscontrol_dev_test PROPERTIES OUTPUT_NAME pscontrol_test-${AVR_MCU})
+  target_compile_definitions(pscontrol_dev_test PRIVATE PSC_TEST_HOOKS=1)
+  target_link_libraries(pscontrol_dev_test PRIVATE pscontrol)
+  psc_avr_image(pscontrol_dev_test)
+endif()

@@ -56,8 +56,9 @@ void data_line(const Sample& s, int16_t w, int16_t u) {
     line_c(g_ctl.mode() == Mode::automatic ? '1' : '0');
     line_P(PSTR(",sat:"));
     line_i(g_ctl.saturation());
-    // never delays control: whole or not at all, and only with room left for a command reply
-    if (uart_tx_free() < 2 * kLineMax || !line_send()) ++g_log_dropped;
+    // never delays control: written whole or not at all (the shell reads a command only when a
+    // whole reply fits, so replies are not starved)
+    if (!line_send()) ++g_log_dropped;
 }
 }  // namespace
 

@@ -8,7 +8,7 @@
 
 void control_init(const pscontrol::ParamSet& p);
 const pscontrol::ParamSet& control_params();
-// Sets one parameter and applies it. Returns nullptr on success, else the reason (a RAM string).
+// Sets one parameter and applies it. Returns nullptr on success, else the reason (in flash).
 const char* control_set(pscontrol::ParamId id, int32_t raw);
 // Replaces the whole set (load, defaults); the same result convention.
 const char* control_replace(const pscontrol::ParamSet& p);

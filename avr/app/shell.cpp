@@ -48,13 +48,6 @@ void err(const char* flash_reason) {
     line_send();
 }
 
-void err_ram(const char* reason) {
-    line_begin();
-    line_P(PSTR("err "));
-    line_s(reason);
-    line_send();
-}
-
 void put_param(ParamId id) {
     line_c(' ');
     line_s(param_info(id).name);
@@ -78,8 +71,8 @@ void set_param(const char* name, const char* value) {
     if (!find_param(name, id)) return err(PSTR("unknown parameter"));
     int32_t raw;
     const ParseResult r = parse_param(id, value, raw);
-    if (r != ParseResult::ok) return err_ram(parse_result_text(r));
-    if (const char* e = control_set(id, raw)) return err_ram(e);
+    if (r != ParseResult::ok) return err(parse_result_text(r));
+    if (const char* e = control_set(id, raw)) return err(e);
     ok();
     put_param(id);
     line_send();
@@ -188,7 +181,7 @@ void run(char* line) {
             ParamSet p;
             StoreState st;
             if (!store_load(p, st)) return err(PSTR("no valid record"));
-            if (const char* e = control_replace(p)) return err_ram(e);
+            if (const char* e = control_replace(p)) return err(e);
             event(EventKind::loaded, uint8_t(st.newest));
             ok();
             line_P(PSTR(" loaded slot="));
@@ -201,7 +194,7 @@ void run(char* line) {
         case c_defaults: {
             ParamSet p;
             default_params(p);
-            if (const char* e = control_replace(p)) return err_ram(e);
+            if (const char* e = control_replace(p)) return err(e);
             event(EventKind::defaults);
             ok();
             line_P(PSTR(" defaults"));
@@ -244,7 +237,13 @@ void run(char* line) {
             line_send();
             return;
         case c_boot: return err(PSTR("no bootloader in this build"));
-        default: return err(PSTR("unknown command"));
+        default:
+#if PSC_TEST_HOOKS
+            if (!strcmp_P(word, PSTR("test-hang")))  // test images only: stop feeding the watchdog
+                for (;;) {
+                }
+#endif
+            return err(PSTR("unknown command"));
     }
 }
 

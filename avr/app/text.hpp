@@ -12,7 +12,7 @@ void line_i(int32_t v);
 // Ends the line (CR LF) and queues it whole; false (nothing queued) if it does not fit.
 bool line_send();
 // How much TX space a line needs to be started by the shell (replies have priority over data lines).
-constexpr uint8_t kLineMax = 120;
+constexpr uint8_t kLineMax = 120;  // the TX buffer holds 127 bytes
 
 // counts of 5 V / 1024 <-> millivolts, rounded
 inline uint16_t counts_to_mv(int32_t c) { return uint16_t((c * 5000 + 512) / 1024); }

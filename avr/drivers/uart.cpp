@@ -12,7 +12,7 @@ static_assert(board::kCpuHz / 8 / board::kUartBaud - 1 == 25, "UBRR = 25 for 384
 
 namespace {
 constexpr uint8_t kRxSize = 32;
-constexpr uint16_t kTxSize = 256;  // a power of two; uint8_t indices wrap by themselves
+constexpr uint8_t kTxSize = 128;  // powers of two
 volatile uint8_t g_rx[kRxSize], g_tx[kTxSize];
 volatile uint8_t g_rx_head, g_rx_tail, g_tx_head, g_tx_tail;
 volatile uint16_t g_rx_dropped, g_tx_dropped;
@@ -45,7 +45,7 @@ ISR(USART_UDRE_vect) {
         return;
     }
     UDR0 = g_tx[g_tx_tail];
-    g_tx_tail = uint8_t(g_tx_tail + 1);
+    g_tx_tail = uint8_t((g_tx_tail + 1) & (kTxSize - 1));
 }
 
 bool uart_get(char& c) {
@@ -55,10 +55,10 @@ bool uart_get(char& c) {
     return true;
 }
 
-uint8_t uart_tx_free() { return uint8_t(g_tx_tail - g_tx_head - 1); }
+uint8_t uart_tx_free() { return uint8_t((g_tx_tail - g_tx_head - 1) & (kTxSize - 1)); }
 
 bool uart_put(char c) {
-    const uint8_t next = uint8_t(g_tx_head + 1);
+    const uint8_t next = uint8_t((g_tx_head + 1) & (kTxSize - 1));
     if (next == g_tx_tail) {
         ++g_tx_dropped;
         return false;

@@ -123,10 +123,12 @@ struct Simulator::ResetHook {
     }
 };
 
-Simulator::Simulator(uint32_t frequency_hz) : frequency_(frequency_hz) {
+Simulator::Simulator(uint32_t frequency_hz, const std::string& mcu) : frequency_(frequency_hz) {
     avr_global_logger_set(logger);
-    avr_ = avr_make_mcu_by_name("atmega88");
-    if (!avr_) throw std::runtime_error("libsimavr has no atmega88 core");
+    if (mcu != "atmega88" && mcu != "atmega168" && mcu != "atmega328p")
+        throw InputError("--mcu " + mcu + ": the harness knows atmega88 (and atmega168, atmega328p)");
+    avr_ = avr_make_mcu_by_name(mcu.c_str());
+    if (!avr_) throw std::runtime_error("libsimavr has no " + mcu + " core");
     avr_init(avr_);
     avr_->frequency = frequency_;
     avr_->vcc = avr_->avcc = avr_->aref = 5000;  // mV; simavr would silently use 3.3 V
@@ -157,7 +159,8 @@ void Simulator::load_image(const std::string& path, bool bootloader) {
         if (bootloader && fw->flashbase == 0)
             throw InputError(path + ": bootloader ELF loads at 0 (no __vectors symbol in the boot section); "
                                     "give the .hex instead");
-        if (fw->flashbase + fw->flashsize > 8192) throw InputError(path + ": image larger than the ATmega88's 8 KB");
+        if (fw->flashbase + fw->flashsize > flash_size())
+            throw InputError(path + ": image larger than the " + std::to_string(flash_size() / 1024) + " KB flash");
         avr_load_firmware(avr_, fw.get());
         avr_->frequency = frequency_;  // an .mmcu section must not change the clock we run at
         avr_->vcc = avr_->avcc = avr_->aref = 5000;
@@ -179,9 +182,10 @@ void Simulator::load_image(const std::string& path, bool bootloader) {
     uint32_t lowest = 0xFFFFFFFF;
     for (int i = 0; i < n; ++i) {
         if (chunks[i].baseaddr >= 0x810000) continue;  // EEPROM records are ignored here
-        if (chunks[i].baseaddr + chunks[i].size > 8192) {
-            std::free(chunks[i].data);
-            throw InputError(path + ": data beyond the ATmega88's 8 KB flash");
+        if (chunks[i].baseaddr + chunks[i].size > flash_size()) {
+            for (int k = 0; k < n; ++k) std::free(chunks[k].data);
+            std::free(chunks);
+            throw InputError(path + ": data beyond the " + std::to_string(flash_size() / 1024) + " KB flash");
         }
         avr_loadcode(avr_, chunks[i].data, chunks[i].size, chunks[i].baseaddr);
         lowest = std::min(lowest, chunks[i].baseaddr);
@@ -221,6 +225,7 @@ void Simulator::external_reset() {
 }
 
 uint64_t Simulator::cycles() const { return avr_->cycle; }
+uint32_t Simulator::flash_size() const { return uint32_t(avr_->flashend) + 1; }
 double Simulator::time() const { return cycles_to_seconds(avr_->cycle); }
 uint8_t Simulator::data(uint16_t addr) const { return avr_->data[addr]; }
 
@@ -267,10 +272,17 @@ void Simulator::at_cycle(uint64_t cycle, std::function<void()> fn) {
 
 // Called after every avr_run (one instruction, or one sleep chunk): SP is a 2-byte read, so the watch
 // sees every push and call; simavr itself lets the stack run through I/O space and the registers.
+// A prologue writes SPH and SPL in two instructions (with SREG between), so SP is inconsistent for up
+// to two instructions: a value counts only when three consecutive readings agree it is that low.
 void Simulator::watch_stack() {
     const uint16_t sp = uint16_t(avr_->data[kSpl] | (avr_->data[kSph] << 8));
-    if (sp >= lowest_sp_) return;
+    if (sp >= lowest_sp_) {
+        low_readings_ = 0;
+        return;
+    }
+    if (++low_readings_ < 3) return;
     lowest_sp_ = sp;
+    low_readings_ = 0;
     if (bss_end_ && sp < bss_end_ && !overflow_reported_) {  // below SRAM too: into I/O space
         overflow_reported_ = true;
         char buf[128];

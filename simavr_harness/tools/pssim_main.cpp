@@ -111,7 +111,7 @@ pssim::Scenario without_settings(pssim::Scenario sc, const std::set<std::string>
 }
 
 struct Options {
-    std::string firmware, bootloader, scenario = "fig12", eeprom, csv, json, vcd, plot, pty, plant = "rc";
+    std::string firmware, bootloader, scenario = "fig12", eeprom, csv, json, vcd, plot, pty, plant = "rc", mcu = "atmega88";
     std::vector<std::string> sets;
     double duration = -1, speed = 1.0, dt = 0.001;
     bool strict = false, bench = false, verbose = false;
@@ -120,7 +120,7 @@ struct Options {
 // The same image and the same UART input, but no plant, no ADC feed, no PWM capture, no trace: what
 // the harness costs on top of libsimavr.
 double run_bare(const Options& o, const pssim::Scenario& sc, uint64_t cycles) {
-    pssim::Simulator sim;
+    pssim::Simulator sim(8000000, o.mcu);
     if (!o.firmware.empty()) sim.load_application(o.firmware);
     if (!o.bootloader.empty()) sim.load_bootloader(o.bootloader);
     pssim::Uart uart(sim, 38400);
@@ -136,7 +136,7 @@ double run_bare(const Options& o, const pssim::Scenario& sc, uint64_t cycles) {
 }
 
 int run(const Options& o) {
-    pssim::BoardOptions bo{o.firmware, o.bootloader, o.eeprom, o.strict};
+    pssim::BoardOptions bo{o.firmware, o.bootloader, o.eeprom, o.strict, o.mcu};
     pssim::Scenario sc = pssim::is_preset(o.scenario) ? pssim::preset_scenario(o.scenario)
                                                       : pssim::parse_scenario_file(o.scenario);
     std::vector<std::pair<std::string, std::string>> sets;
@@ -258,6 +258,7 @@ int main(int argc, char** argv) {
     app.add_option("--speed", o.speed, "real-time factor with --pty")->capture_default_str()->check(CLI::PositiveNumber);
     app.add_option("--dt", o.dt, "trace step [s]")->capture_default_str()->check(CLI::Range(1e-5, 1.0));
     app.add_option("--plant", o.plant, "rc | first:K,T | fopdt:K,L,T | second:K,wn,zeta")->capture_default_str();
+    app.add_option("--mcu", o.mcu, "atmega88, or atmega168 for the development image")->capture_default_str();
     app.add_flag("--strict", o.strict, "fail when the firmware uses Timer1 in a way simavr 1.6 emulates wrongly");
     app.add_flag("-v,--verbose", o.verbose, "print every line the firmware sends, with its simulated time");
     app.add_flag("--bench", o.bench, "print simulated seconds per wall second, harness vs bare libsimavr");

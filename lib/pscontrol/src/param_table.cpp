@@ -26,7 +26,7 @@ const char kChoices[][13] PSC_FLASH = {"ps", "euler-pi", "euler-pid", "bilinear-
                                        "manual", "auto", "uart", "pot"};
 const uint8_t kChoiceStart[] PSC_FLASH = {0, 5, 7};
 
-const char* const kParseText[] = {"ok", "bad number", "out of range", "unknown choice"};
+const char kParseText[] PSC_FLASH = "ok\0bad number\0out of range\0unknown choice\0";
 
 }  // namespace
 
@@ -55,7 +55,13 @@ bool choice_name(ParamId id, int32_t value, char* buf) {
     return true;
 }
 
-const char* parse_result_text(ParseResult r) { return kParseText[uint8_t(r)]; }
+const char* parse_result_text(ParseResult r) {  // in flash on the AVR, like status_text
+    const char* p = kParseText;
+    for (uint8_t i = uint8_t(r); i; --i)
+        while (psc_flash_byte(p++)) {
+        }
+    return p;
+}
 
 ParseResult parse_param(ParamId id, const char* text, int32_t& raw) {
     const ParamInfo p = param_info(id);

@@ -1,20 +1,22 @@
 #include "pscontrol/params.hpp"
 
+#include "pscontrol/flash_data.hpp"
+
 namespace pscontrol {
 
+namespace {
+// In flash on the AVR (see status_text's comment); "\0"-separated in Status order.
+const char kStatusText[] PSC_FLASH =
+    "ok\0kr out of range\0ti out of range\0td out of range\0tv out of range\0limits invalid\0"
+    "gain too high for fixed point\0unstable recursion\0coefficients invalid\0";
+}  // namespace
+
 const char* status_text(Status s) {
-    switch (s) {
-        case Status::ok: return "ok";
-        case Status::kp_out_of_range: return "kr out of range";
-        case Status::ti_out_of_range: return "ti out of range";
-        case Status::td_out_of_range: return "td out of range";
-        case Status::ts_out_of_range: return "tv out of range";
-        case Status::limits_invalid: return "limits invalid";
-        case Status::gain_too_high: return "gain too high for fixed point";
-        case Status::unstable_recursion: return "unstable recursion";
-        case Status::coefficients_invalid: return "coefficients invalid";
-    }
-    return "unknown";
+    const char* p = kStatusText;
+    for (uint8_t i = uint8_t(s); i; --i)
+        while (psc_flash_byte(p++)) {
+        }
+    return p;
 }
 
 Status check_ranges(const ControllerParams& p) {

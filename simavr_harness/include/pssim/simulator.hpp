@@ -40,7 +40,8 @@ class Simulator {
 public:
     static constexpr uint8_t kSramPattern = 0xA5;
 
-    explicit Simulator(uint32_t frequency_hz = 8000000);
+    // mcu: "atmega88" (the product) or a register-compatible relative with more flash ("atmega168").
+    explicit Simulator(uint32_t frequency_hz = 8000000, const std::string& mcu = "atmega88");
     ~Simulator();
     Simulator(const Simulator&) = delete;
     Simulator& operator=(const Simulator&) = delete;
@@ -70,6 +71,7 @@ public:
     double cycles_to_seconds(uint64_t c) const { return double(c) / frequency_; }
     uint64_t seconds_to_cycles(double s) const { return uint64_t(s * frequency_ + 0.5); }
     uint32_t frequency() const { return frequency_; }
+    uint32_t flash_size() const;
 
     // Real-time pacing for interactive clients: simulated time follows wall time x speed (0 = off).
     void set_realtime(double speed) { realtime_speed_ = speed; }
@@ -103,6 +105,7 @@ private:
     uint32_t boot_address_ = 0;
     uint16_t bss_end_ = 0;
     uint16_t lowest_sp_ = 0xFFFF;
+    uint8_t low_readings_ = 0;
     bool overflow_reported_ = false;
     bool stop_requested_ = false;
     double realtime_speed_ = 0;

@@ -35,7 +35,8 @@ enum class Status : uint8_t {
     coefficients_invalid,  // a coefficient the algorithm does not have is non-zero
 };
 
-// Short lower-case reason, suitable for the firmware's "err <reason>" replies.
+// Short lower-case reason, suitable for the firmware's "err <reason>" replies. On the AVR the text is
+// in flash (read it with pgm_read_byte / the shell's line_P), on the host an ordinary string.
 const char* status_text(Status s);
 
 // Checks only the documented ranges (not the fixed-point headroom, which depends on the law).
