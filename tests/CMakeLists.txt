@@ -19,6 +19,7 @@ gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 30)
 
 add_subdirectory(bench)
 add_subdirectory(sim)
+add_subdirectory(firmware)
 
 # The integer-only guard of the AVR build: it must reject an image that links soft-float routines, and
 # accept the real images.

@@ -70,24 +70,35 @@ uint16_t events_lost() { return g_lost; }
 
 uint8_t events_count() {
     uint8_t n = 0;
-    for (uint8_t i = 0; i < kEventRingEntries; ++i) {
-        Event e;
-        n += read_entry(i, e);
-    }
+    events_list_begin();
+    for (Event e; events_list_next(e);) ++n;
     return n;
 }
 
+// The listing: the EEPROM ring from its oldest slot, then the entry being written, then the queue (the
+// events not persisted yet), so a just-logged event is listed too.
 void events_list_begin() {
-    g_list_index = uint8_t(g_next_seq % kEventRingEntries);  // the oldest slot of the ring
-    g_list_left = kEventRingEntries;
+    g_list_index = uint8_t(g_next_seq % kEventRingEntries);
+    g_list_left = uint8_t(kEventRingEntries + 1 + kQueue);
 }
 
 bool events_list_next(Event& e) {
+    const uint16_t writing = g_writing ? uint16_t(g_entry[0] | (g_entry[1] << 8)) : 0xFFFF;
     while (g_list_left) {
-        const uint8_t i = g_list_index;
-        g_list_index = uint8_t((g_list_index + 1) % kEventRingEntries);
-        --g_list_left;
-        if (read_entry(i, e)) return true;
+        const uint8_t left = --g_list_left;
+        if (left > kQueue) {  // the ring
+            const uint8_t i = g_list_index;
+            g_list_index = uint8_t((g_list_index + 1) % kEventRingEntries);
+            if (read_entry(i, e) && !(g_writing && i == writing % kEventRingEntries)) return true;
+        } else if (left == kQueue) {  // in flight
+            if (g_writing && decode_event(g_entry, e)) return true;
+        } else {  // queued, oldest first
+            const uint8_t k = uint8_t(kQueue - 1 - left);
+            if (k < g_count) {
+                e = g_queue[(g_head + k) % kQueue];
+                return true;
+            }
+        }
     }
     return false;
 }

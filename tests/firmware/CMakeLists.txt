@@ -1,0 +1,9 @@
+# The application firmware in simavr. Until the image fits the ATmega88 (issue 4) these run the
+# development image for the register-compatible ATmega168.
+add_executable(firmware_tests test_closed_loop.cpp test_shell.cpp test_store.cpp)
+target_link_libraries(firmware_tests PRIVATE pssim GTest::gtest_main)
+target_include_directories(firmware_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ../support)
+target_compile_definitions(firmware_tests PRIVATE FW_IMAGE="${FW_OUTPUT_DIR}/pscontrol-atmega168.elf"
+  FW_TEST_IMAGE="${FW_OUTPUT_DIR}/pscontrol_test-atmega168.elf" FW_MCU="atmega168")
+add_dependencies(firmware_tests avr_dev_images)
+gtest_discover_tests(firmware_tests DISCOVERY_TIMEOUT 30)

@@ -1,0 +1,41 @@
+// The application firmware on the simulated board, for tests: send a command, get its reply.
+#pragma once
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "psdesign/closed_loop.hpp"
+#include "pssim/board.hpp"
+#include "pssim/runner.hpp"
+#include "pssim/scenario.hpp"
+
+namespace fwtest {
+
+struct FirmwareBoard {
+    pssim::Board board;
+    std::vector<std::string> replies;  // lines starting with ok / err
+    std::vector<std::string> lines;    // everything
+    explicit FirmwareBoard(const std::string& eeprom = "", const char* image = FW_IMAGE)
+        : board(pssim::BoardOptions{image, "", eeprom, false, FW_MCU}) {
+        board.uart().on_line([this](double, const std::string& l) {
+            lines.push_back(l);
+            if (l.rfind("ok", 0) == 0 || l.rfind("err", 0) == 0) replies.push_back(l);
+        });
+        board.start();
+        wait_reply(0.3);  // "ok pscontrol ... ready"
+    }
+    std::string wait_reply(double timeout) {
+        const size_t n = replies.size();
+        const double end = board.sim().time() + timeout;
+        while (replies.size() == n && board.sim().time() < end)
+            if (!board.sim().run_for(0.001)) break;
+        return replies.size() > n ? replies.back() : "(no reply)";
+    }
+    std::string ask(const std::string& cmd, double timeout = 0.5) {
+        board.uart().send_line(cmd, board.sim().time());
+        return wait_reply(timeout);
+    }
+    void run_until(double t) { board.sim().run_until(t); }
+};
+
+}  // namespace fwtest

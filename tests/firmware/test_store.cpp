@@ -1,0 +1,152 @@
+// The EEPROM parameter store: save + power cycle, power cuts across the whole save, blank and corrupt
+// EEPROM, and the watchdog.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <unistd.h>
+
+#include "firmware_board.hpp"
+
+using namespace fwtest;
+
+namespace {
+std::string tmp(const char* tag) { return std::string("/tmp/fwtest-") + tag + "-" + std::to_string(getpid()); }
+
+bool has_event(FirmwareBoard& f, const std::string& name) {
+    f.ask("events");
+    f.run_until(f.board.sim().time() + 0.5);
+    for (const auto& l : f.lines)
+        if (l.rfind("ev ", 0) == 0 && l.find(" " + name) != std::string::npos) return true;
+    return false;
+}
+
+const char* kSetA[] = {"set kr 1.25", "set ti 0.6", "set w 2"};
+const char* kSetB[] = {"set kr 2.5", "set ti 0.8", "set w 1.5", "set algo euler-pi", "set eps 0.5"};
+}  // namespace
+
+TEST(FirmwareStore, SaveAndPowerCycleRestoresTheSet) {
+    const std::string file = tmp("save");
+    std::remove(file.c_str());
+    FirmwareBoard f(file);
+    for (const char* s : kSetB) EXPECT_EQ(f.ask(s).substr(0, 3), "ok ") << s;
+    const std::string want = f.ask("get");
+    EXPECT_EQ(f.ask("save", 1.0).substr(0, 14), "ok saved slot=");
+    f.run_until(f.board.sim().time() + 0.2);  // the "saved" event reaches the EEPROM ring (~30 ms)
+    f.board.power_cycle();
+    f.wait_reply(0.3);
+    EXPECT_EQ(f.ask("get"), want);
+    EXPECT_TRUE(has_event(f, "saved"));
+    EXPECT_TRUE(has_event(f, "power-on"));
+    std::remove(file.c_str());
+}
+
+TEST(FirmwareStore, BlankEepromGivesDefaultsAndAnEvent) {
+    FirmwareBoard f;
+    EXPECT_EQ(f.ask("get"), "ok algo=ps mode=auto kr=1.000 ti=0.500 td=0.000 tv=0.110 eps=1.000 w=0.000 "
+                            "m=0.000 wsrc=uart");
+    EXPECT_TRUE(has_event(f, "eeprom-blank"));
+}
+
+TEST(FirmwareStore, CorruptEepromGivesDefaultsAndAnEvent) {
+    const std::string file = tmp("corrupt");
+    {
+        std::ofstream o(file, std::ios::binary);
+        for (int i = 0; i < 512; ++i) o.put(char(i < 64 ? (i * 37 + 11) : 0xFF));  // garbage in both slots
+    }
+    FirmwareBoard f(file);
+    EXPECT_EQ(f.ask("get kr"), "ok kr=1.000");
+    EXPECT_TRUE(has_event(f, "eeprom-corrupt"));
+    std::remove(file.c_str());
+}
+
+TEST(FirmwareStore, PowerCutAtAnyInstantOfASaveLeavesTheOldOrTheNewSet) {
+    const std::string base = tmp("cutbase");
+    std::remove(base.c_str());
+    std::string old_set, new_set;
+    {  // the EEPROM holds set A
+        FirmwareBoard f(base);
+        for (const char* s : kSetA) f.ask(s);
+        EXPECT_EQ(f.ask("save", 1.0).substr(0, 8), "ok saved");
+        old_set = f.ask("get");
+        f.board.save_eeprom();
+    }
+    // a dry run of saving B: the simulation is deterministic, so the write window is the same each time
+    auto start_save_of_b = [&](FirmwareBoard& f) {
+        for (const char* s : kSetB) f.ask(s);
+        new_set = f.ask("get");
+        f.run_until(1.0);
+        f.board.uart().send_line("save", 1.0);
+    };
+    uint64_t first = 0, last = 0;
+    {
+        const std::string file = tmp("cutdry");
+        std::ifstream src(base, std::ios::binary);
+        std::ofstream(file, std::ios::binary) << src.rdbuf();
+        FirmwareBoard f(file);
+        start_save_of_b(f);
+        const size_t before = f.board.eeprom().writes().size();
+        f.run_until(1.5);
+        const auto& w = f.board.eeprom().writes();
+        ASSERT_GT(w.size(), before + 5);
+        // the record's writes (the event log writes go elsewhere: addresses >= 0x40)
+        for (size_t i = before; i < w.size(); ++i)
+            if (w[i].address < 0x40) {
+                if (!first) first = w[i].cycle;
+                last = w[i].cycle;
+            }
+        ASSERT_GT(last, first);
+        std::remove(file.c_str());
+    }
+    const uint64_t window_end = last + 27200;
+    int old_count = 0, new_count = 0;
+    const int kInstants = 60;
+    for (int k = 0; k < kInstants; ++k) {
+        // spread over [first - 1 ms, end of the window + 20 ms] (some instants fall inside byte writes,
+        // since the writes fill the window back to back)
+        const uint64_t span = window_end + 160000 - (first - 8000);
+        const uint64_t at = first - 8000 + span * uint64_t(k) / (kInstants - 1);
+        const std::string file = tmp("cut");
+        {
+            std::ifstream src(base, std::ios::binary);
+            std::ofstream(file, std::ios::binary) << src.rdbuf();
+        }
+        {
+            FirmwareBoard f(file);
+            start_save_of_b(f);
+            f.board.eeprom().cut_power_at(at, uint32_t(k + 1));
+            f.run_until(1.6);
+            ASSERT_TRUE(f.board.eeprom().was_cut()) << k;
+            f.board.power_cycle();  // restart from the EEPROM the cut left behind
+            f.wait_reply(0.3);
+            const std::string got = f.ask("get");
+            if (got == old_set) ++old_count;
+            else if (got == new_set) ++new_count;
+            else ADD_FAILURE() << "instant " << k << " (cycle " << at << "): neither set: " << got;
+        }
+        std::remove(file.c_str());
+    }
+    EXPECT_GT(old_count, 5);  // cuts before/inside the write window keep the old set
+    EXPECT_GT(new_count, 5);  // cuts after it have the new one
+    RecordProperty("old", old_count);
+    RecordProperty("new", new_count);
+    std::remove(base.c_str());
+}
+
+TEST(FirmwareStore, HungMainLoopIsResetByTheWatchdogAndControlResumes) {
+    const std::string file = tmp("wdt");
+    std::remove(file.c_str());
+    FirmwareBoard f(file, FW_TEST_IMAGE);
+    EXPECT_EQ(f.ask("set w 2"), "ok w=2.000");
+    EXPECT_EQ(f.ask("save", 1.0).substr(0, 8), "ok saved");
+    f.run_until(3.0);
+    f.board.uart().send_line("test-hang", 3.0);
+    const std::string banner = f.wait_reply(0.5);  // the watchdog (250 ms) restarts the firmware
+    EXPECT_EQ(banner.substr(0, 13), "ok pscontrol ");
+    EXPECT_NE(f.ask("status").find("reset=watchdog"), std::string::npos);
+    EXPECT_EQ(f.ask("get w"), "ok w=2.000");  // the stored parameters
+    f.run_until(6.0);
+    EXPECT_NEAR(f.board.plant().output(6.0), 2.0, 0.01);  // and control resumed
+    EXPECT_TRUE(has_event(f, "watchdog"));
+    std::remove(file.c_str());
+}
