@@ -49,8 +49,8 @@ bool is_elf(const std::string& path) {
     return f.gcount() == 4 && std::memcmp(m, "\x7f" "ELF", 4) == 0;
 }
 
-// The value of a symbol in an ELF file (simavr's own list keeps only code symbols); 0 if absent.
-uint32_t elf_symbol(const std::string& path, const char* name) {
+// The value (and size) of a symbol in an ELF file (simavr's own list has code symbols only); 0 if absent.
+uint32_t elf_symbol(const std::string& path, const char* name, uint32_t* size = nullptr) {
     if (elf_version(EV_CURRENT) == EV_NONE) return 0;
     const int fd = ::open(path.c_str(), O_RDONLY);
     if (fd < 0) return 0;
@@ -67,6 +67,7 @@ uint32_t elf_symbol(const std::string& path, const char* name) {
                 const char* nm = elf_strptr(e, sh.sh_link, sym.st_name);
                 if (nm && std::strcmp(nm, name) == 0) {
                     value = uint32_t(sym.st_value);
+                    if (size) *size = uint32_t(sym.st_size);
                     break;
                 }
             }
@@ -199,7 +200,17 @@ void Simulator::load_image(const std::string& path, bool bootloader) {
     }
 }
 
-void Simulator::load_application(const std::string& path) { load_image(path, false); }
+void Simulator::load_application(const std::string& path) {
+    load_image(path, false);
+    app_path_ = path;
+}
+
+bool Simulator::code_symbol(const std::string& name, uint32_t& address, uint32_t& size) const {
+    if (app_path_.empty() || !is_elf(app_path_)) return false;
+    size = 0;
+    address = elf_symbol(app_path_, name.c_str(), &size);
+    return address != 0 || size != 0;
+}
 void Simulator::load_bootloader(const std::string& path) { load_image(path, true); }
 
 uint16_t Simulator::symbol(const std::string& name) const {
@@ -270,10 +281,11 @@ void Simulator::at_cycle(uint64_t cycle, std::function<void()> fn) {
     timers_.push_back(std::move(t));
 }
 
-// Called after every avr_run (one instruction, or one sleep chunk): SP is a 2-byte read, so the watch
-// sees every push and call; simavr itself lets the stack run through I/O space and the registers.
-// A prologue writes SPH and SPL in two instructions (with SREG between), so SP is inconsistent for up
-// to two instructions: a value counts only when three consecutive readings agree it is that low.
+// Called after every avr_run (at most 1000 cycles): simavr itself lets the stack run through I/O space
+// and the registers without a word, so this catches any stack that stays too low for a while (a deep
+// call chain, a runaway recursion); a dip shorter than a chunk can slip through, and the painted
+// high-water mark is the exact figure. A prologue writes SPH and SPL in two instructions, so a single
+// reading can be inconsistent: a value counts only when three consecutive readings agree.
 void Simulator::watch_stack() {
     const uint16_t sp = uint16_t(avr_->data[kSpl] | (avr_->data[kSph] << 8));
     if (sp >= lowest_sp_) {
@@ -319,10 +331,14 @@ bool Simulator::run_until_cycle(uint64_t cycle) {
     uint64_t since_pace = 0;
     while (avr_->cycle < cycle && !stop_requested_) {
         const uint64_t left = cycle - avr_->cycle;
-        avr_->run_cycle_limit = left < 1000 ? left : 1000;
+        // up to 1000 cycles per avr_run (2.6x faster than one instruction per call); one instruction
+        // per call while profiling
+        avr_->run_cycle_limit = instruction_hook_ ? 1 : (left < 1000 ? left : 1000);
         const uint64_t before = avr_->cycle;
+        const uint32_t pc = avr_->pc;
         const int state = avr_run(avr_);
         watch_stack();
+        if (instruction_hook_) instruction_hook_(pc, avr_->cycle - before);
         if (state == cpu_Done || state == cpu_Crashed) return false;
         since_pace += avr_->cycle - before;
         if (realtime_speed_ > 0 && since_pace > frequency_ / 1000) {

@@ -7,3 +7,8 @@ target_compile_definitions(firmware_tests PRIVATE FW_IMAGE="${FW_OUTPUT_DIR}/psc
   FW_TEST_IMAGE="${FW_OUTPUT_DIR}/pscontrol_test-atmega168.elf" FW_MCU="atmega168")
 add_dependencies(firmware_tests avr_dev_images)
 gtest_discover_tests(firmware_tests DISCOVERY_TIMEOUT 30)
+
+add_executable(bench_firmware bench_firmware.cpp)
+target_link_libraries(bench_firmware PRIVATE pssim)
+target_compile_definitions(bench_firmware PRIVATE FW_IMAGE="${FW_OUTPUT_DIR}/pscontrol-atmega168.elf" FW_MCU="atmega168")
+add_dependencies(bench_firmware avr_dev_images)

@@ -76,6 +76,12 @@ public:
     // Real-time pacing for interactive clients: simulated time follows wall time x speed (0 = off).
     void set_realtime(double speed) { realtime_speed_ = speed; }
 
+    // Profiling: called after every instruction (or sleep chunk) with the PC it started at and the
+    // cycles it took. Leave unset in normal runs.
+    void set_instruction_hook(std::function<void(uint32_t pc, uint64_t cycles)> fn) { instruction_hook_ = std::move(fn); }
+    // The address and size of a code symbol of the application ELF (via libelf); false if absent.
+    bool code_symbol(const std::string& name, uint32_t& address, uint32_t& size) const;
+
     // Calls fn every `period` cycles (first call after one period) until it returns false.
     void every(uint64_t period, std::function<bool(uint64_t cycle)> fn);
     // Calls fn once at an absolute cycle (>= now).
@@ -115,6 +121,8 @@ private:
     std::unique_ptr<ResetHook> hook_;
     std::vector<std::pair<std::string, uint32_t>> symbols_;
     std::vector<std::string> warnings_;
+    std::function<void(uint32_t, uint64_t)> instruction_hook_;
+    std::string app_path_;
 };
 
 }  // namespace pssim
