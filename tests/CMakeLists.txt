@@ -10,10 +10,11 @@ add_executable(unit_tests
   unit/test_closed_loop_reference.cpp
   unit/test_psctl_design_cli.cpp
   unit/test_param_table.cpp
-  unit/test_eeprom_layout.cpp)
+  unit/test_eeprom_layout.cpp
+  unit/test_protocol_doc.cpp)
 target_link_libraries(unit_tests PRIVATE pscontrol psdesign GTest::gtest_main)
 target_include_directories(unit_tests PRIVATE support)
-target_compile_definitions(unit_tests PRIVATE PSCTL_BIN="$<TARGET_FILE:psctl>")
+target_compile_definitions(unit_tests PRIVATE PSCTL_BIN="$<TARGET_FILE:psctl>" PSC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(unit_tests psctl)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 30)
 
