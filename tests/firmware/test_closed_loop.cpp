@@ -110,3 +110,11 @@ TEST(FirmwareClosedLoop, ManualToAutoIsBumplessInTheTrace) {
         if (tr[i].t_s > t_switch - 0.01) max_step = std::max(max_step, std::fabs(tr[i].u_V - tr[i - 1].u_V));
     EXPECT_LT(max_step, 0.25);  // 0.22 * 0.5 V = 0.11 V integral step, never the 0.5 V kick
 }
+
+TEST(FirmwareClosedLoop, UsesNoTimer1PatternSimavrGetsWrong) {
+    pssim::Board b(pssim::BoardOptions{FW_IMAGE, "", "", true, FW_MCU});  // strict
+    b.start();
+    const auto r = pssim::run_scenario(b, with_sets(pssim::preset_scenario("fig12"), {"set w 0.01"}), 9.5);
+    EXPECT_EQ(r.strict_failure, "");
+    EXPECT_TRUE(b.sim().warnings().empty()) << b.sim().warnings().front();
+}
