@@ -268,7 +268,16 @@ int main(int argc, char** argv) {
         const int rc = app.exit(e);
         return rc == 0 ? 0 : 2;
     }
-    if (!firmware_opt.empty()) o.firmware = firmware_opt == "none" ? "" : firmware_opt;
+    bool mcu_given = false;
+    for (int i = 1; i < argc; ++i) mcu_given = mcu_given || std::string(argv[i]).rfind("--mcu", 0) == 0;
+    if (!firmware_opt.empty()) {
+        o.firmware = firmware_opt == "none" ? "" : firmware_opt;
+    } else if (!exists(o.firmware) && exists(fw + "pscontrol-atmega168.elf") && !mcu_given) {
+        // Until the application fits the ATmega88 (issue 4) the build makes the ATmega168 image only.
+        o.firmware = fw + "pscontrol-atmega168.elf";
+        o.mcu = "atmega168";
+        std::fprintf(stderr, "pssim: no ATmega88 image yet; running the ATmega168 development image\n");
+    }
     if (!bootloader_opt.empty()) o.bootloader = bootloader_opt == "none" ? "" : bootloader_opt;
     try {
         if (!o.firmware.empty() && !exists(o.firmware))

@@ -1,6 +1,7 @@
 #include "pscontrol/coefficients.hpp"
 
 #include "pscontrol/fixed_point.hpp"
+#include "pscontrol/flash_data.hpp"
 
 namespace pscontrol {
 namespace {
@@ -64,20 +65,18 @@ bool has_derivative(Algorithm a) { return a == Algorithm::euler_pid || a == Algo
 }  // namespace
 
 Status check(Algorithm a, const Coefficients& c) {
+    // How many full-scale errors each of k0, k1, k2 can multiply (see kHeadroom):
+    //   ps        m + kp (e - e1) + ki e1              kp 2, ki 1
+    //   euler     1024 + 2 (|kp| + 2 |kd|) + |ki|        kp 2, ki 1, kd 4  (the ARW bounds I by P)
+    //   recursive a1 u1 + a2 u2 + b0 e + b1 e1 + b2 e2   1 each, plus the past outputs
+    static const uint8_t kWeights[3][3] PSC_FLASH = {{2, 1, 0}, {2, 1, 4}, {1, 1, 1}};
+    const uint8_t kind = a == Algorithm::ps ? 0 : is_recursive(a) ? 2 : 1;
+    // coefficients the law does not have must be zero
+    const bool no_k2 = a == Algorithm::ps || a == Algorithm::euler_pi || a == Algorithm::bilinear_pi;
+    if ((no_k2 && c.k2) || (kind != 2 && c.a1) || (a != Algorithm::bilinear_pid && c.a2))
+        return Status::coefficients_invalid;
     uint32_t w = 0;
-    if (!is_recursive(a)) {
-        if (c.a1 || c.a2 || (!has_derivative(a) && c.k2)) return Status::coefficients_invalid;
-        if (a == Algorithm::ps) {
-            if (c.k2) return Status::coefficients_invalid;
-            // m + kp (e - e1) + ki e1 with |m| <= 1024, |e - e1| <= 2048
-            w = add_weighted(add_weighted(0, c.k0, 2), c.k1, 1);
-        } else {
-            // |P| <= pmax = 1024 (|kp| + 2 |kd|); the ARW keeps I within [lo - pmax, hi + pmax];
-            // v = P + I + ki e  ->  1024 + 2 pmax + 1024 |ki|
-            w = add_weighted(add_weighted(add_weighted(0, c.k0, 2), c.k2, 4), c.k1, 1);
-        }
-    } else {
-        if (a == Algorithm::bilinear_pi && (c.a2 || c.k2)) return Status::coefficients_invalid;
+    if (kind == 2) {
         // z^2 + c1 z + c0 with c1 = -a1, c0 = -a2. Jury's conditions for roots in the closed unit disk,
         // |c0| <= 1 and |c1| <= 1 + c0, plus: no repeated root on the circle (|c1| = 2 with c0 = 1).
         const int8_t c1 = int8_t(-c.a1), c0 = int8_t(-c.a2);
@@ -85,9 +84,10 @@ Status check(Algorithm a, const Coefficients& c) {
         if (ac0 > 1 || ac1 > 1 + c0 || (c0 == 1 && ac1 == 2)) return Status::unstable_recursion;
         // |u(n-1)|, |u(n-2)| <= 1024 each count once per unit of |a| (one of them is in kHeadroom)
         const uint8_t a_sum = uint8_t(ac1 + ac0);
-        w = a_sum > 1 ? uint32_t(a_sum - 1) * uint32_t(kQ16One) : 0;
-        w = add_weighted(add_weighted(add_weighted(w, c.k0, 1), c.k1, 1), c.k2, 1);
+        if (a_sum > 1) w = uint32_t(a_sum - 1) * uint32_t(kQ16One);
     }
+    const int32_t k[3] = {c.k0, c.k1, c.k2};
+    for (uint8_t i = 0; i < 3; ++i) w = add_weighted(w, k[i], psc_flash_byte(&kWeights[kind][i]));
     return w <= kHeadroom ? Status::ok : Status::gain_too_high;
 }
 
