@@ -79,25 +79,27 @@ void set_param(const char* name, const char* value) {
 }
 
 void status() {
+    // at most 112 characters: "ok mode=manual algo=bilinear-pid w=5000 y=5000 m=5000 sat=-1 n=4294967295
+    // drop=65535,65535,65535 reset=brown-out"
     const ControlStatus s = control_status();
     ok();
     put_param(ParamId::mode);
     put_param(ParamId::algo);
-    line_P(PSTR(" w_mV="));
+    line_P(PSTR(" w="));
     line_u(counts_to_mv(s.w));
-    line_P(PSTR(" y_mV="));
+    line_P(PSTR(" y="));
     line_u(counts_to_mv(s.y));
-    line_P(PSTR(" m_mV="));
+    line_P(PSTR(" m="));
     line_u(counts_to_mv(s.u));
     line_P(PSTR(" sat="));
     line_i(s.sat);
     line_P(PSTR(" n="));
     line_u(s.n);
-    line_P(PSTR(" rx_drop="));
+    line_P(PSTR(" drop="));
     line_u(uart_rx_dropped());
-    line_P(PSTR(" tx_drop="));
+    line_c(',');
     line_u(uart_tx_dropped());
-    line_P(PSTR(" log_drop="));
+    line_c(',');
     line_u(s.log_dropped);
     line_P(PSTR(" reset="));
     const uint8_t f = reset_flags();
