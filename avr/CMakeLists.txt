@@ -19,7 +19,7 @@ if(AVR_MCU STREQUAL "atmega88")
 
   # Links floats on purpose (see the file); checked by the test float_check_rejects_soft_float.
   add_executable(float_canary tests/float_canary.cpp)
-  set_target_properties(float_canary PROPERTIES SUFFIX ".elf" RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/canary)
+  set_target_properties(float_canary PROPERTIES SUFFIX ".canary" RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/canary)
 
   # Test image of the simavr harness (tests/sim).
   add_executable(harness_probe ${PSC_ROOT}/tests/sim/firmware/harness_probe.cpp)

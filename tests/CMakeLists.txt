@@ -27,7 +27,7 @@ add_subdirectory(firmware)
 find_program(AVR_NM avr-nm REQUIRED)
 find_program(AVR_SIZE avr-size REQUIRED)
 add_test(NAME float_check_rejects_soft_float
-  COMMAND ${CMAKE_COMMAND} -DELF=${CMAKE_BINARY_DIR}/avr-build/canary/float_canary.elf -DNM=${AVR_NM}
+  COMMAND ${CMAKE_COMMAND} -DELF=${CMAKE_BINARY_DIR}/avr-build/canary/float_canary.canary -DNM=${AVR_NM}
           -DSIZE=${AVR_SIZE} -DMCU=atmega88 -DREPORT=${CMAKE_BINARY_DIR}/float_canary.size.txt
           -P ${CMAKE_SOURCE_DIR}/cmake/check-avr-image.cmake)
 set_tests_properties(float_check_rejects_soft_float PROPERTIES
