@@ -13,16 +13,17 @@ volatile uint16_t g_tv_ms = 110;
 volatile bool g_read_pot;
 volatile uint16_t g_apply_counts, g_apply_in;  // g_apply_in: ticks until the pending output; 0 = none
 // written by the interrupts
-volatile uint32_t g_ms, g_sample_ms, g_n;
+volatile uint16_t g_ms, g_sample_ms;  // ms ticks, wrapping: T_v and eps * T_v are <= 10 s
+volatile uint32_t g_n;
 volatile uint16_t g_y, g_pot, g_overruns;
 volatile bool g_ready;
 uint16_t s_until_sample = 1;  // tick only
 }  // namespace
 
 void on_tick() {
-    const uint32_t now = g_ms + 1;
+    const uint16_t now = uint16_t(g_ms + 1);
     g_ms = now;
-    if (g_apply_in && --g_apply_in == 0) pwm_set(g_apply_counts);
+    if (g_apply_in && --g_apply_in == 0) pwm_set_from_isr(g_apply_counts);
     if (--s_until_sample == 0) {
         s_until_sample = g_tv_ms;
         g_sample_ms = now;
@@ -68,23 +69,17 @@ bool sampler_take(Sample& s) {
     return got;
 }
 
-void sampler_apply(uint16_t counts, uint32_t at_ms, uint16_t delay_ms) {
+void sampler_apply(uint16_t counts, uint16_t at_ms, uint16_t delay_ms) {
     ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
-        const uint32_t elapsed = g_ms - at_ms;
+        const uint16_t elapsed = uint16_t(g_ms - at_ms);
         if (delay_ms <= elapsed) {
             g_apply_in = 0;
-            pwm_set(counts);
+            pwm_set_from_isr(counts);  // interrupts are off in this block
         } else {
             g_apply_counts = counts;
             g_apply_in = uint16_t(delay_ms - elapsed);
         }
     }
-}
-
-uint32_t sampler_now_ms() {
-    uint32_t v;
-    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) { v = g_ms; }
-    return v;
 }
 
 uint16_t sampler_overruns() {

@@ -8,7 +8,7 @@
 
 struct Sample {
     uint32_t n;         // sample index since boot
-    uint32_t at_ms;     // tick of the sampling instant
+    uint16_t at_ms;     // tick of the sampling instant (wraps; only differences are used)
     uint16_t y;         // ADC code of the plant
     uint16_t pot;       // ADC code of the potentiometer (if read)
 };
@@ -16,6 +16,5 @@ struct Sample {
 void sampler_configure(uint16_t tv_ms, bool read_pot);  // takes effect at the next sample
 bool sampler_take(Sample& s);                           // true once per new sample
 // Applies `counts` delay_ms after the sample taken at `at_ms` (delay 0: now).
-void sampler_apply(uint16_t counts, uint32_t at_ms, uint16_t delay_ms);
-uint32_t sampler_now_ms();
+void sampler_apply(uint16_t counts, uint16_t at_ms, uint16_t delay_ms);
 uint16_t sampler_overruns();  // samples the main loop did not take before the next one

@@ -8,8 +8,12 @@
 
 static_assert(board::kPwmTop == 1023 && board::kPwmPrescaler == 8, "pwm.cpp implements mode 7 with /8");
 
-namespace {
+namespace pwm_detail {
 volatile uint16_t g_target;
+}
+using pwm_detail::g_target;
+
+namespace {
 bool g_connected;  // interrupt context only
 }  // namespace
 

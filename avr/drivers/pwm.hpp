@@ -11,4 +11,9 @@
 void pwm_init();
 // Any context; takes effect at the next PWM period.
 void pwm_set(uint16_t counts);
+// The same from an interrupt (interrupts already off): no call, so the ISR saves fewer registers.
+namespace pwm_detail {
+extern volatile uint16_t g_target;
+}
+inline void pwm_set_from_isr(uint16_t counts) { pwm_detail::g_target = counts > 1024 ? 1024 : counts; }
 uint16_t pwm_get();
