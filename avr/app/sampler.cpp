@@ -14,10 +14,10 @@ volatile bool g_read_pot;
 volatile uint16_t g_apply_counts, g_apply_in;  // g_apply_in: ticks until the pending output; 0 = none
 // written by the interrupts
 volatile uint16_t g_ms, g_sample_ms;  // ms ticks, wrapping: T_v and eps * T_v are <= 10 s
-volatile uint32_t g_n;
 volatile uint16_t g_y, g_pot, g_overruns;
 volatile bool g_ready;
 uint16_t s_until_sample = 1;  // tick only
+uint32_t s_taken;              // main only: the sample index (overruns are counted apart)
 }  // namespace
 
 void on_tick() {
@@ -42,7 +42,6 @@ void on_adc(uint8_t channel, uint16_t code) {
         g_pot = code;
     }
     if (g_ready) ++g_overruns;
-    ++g_n;
     g_ready = true;
 }
 
@@ -58,7 +57,7 @@ bool sampler_take(Sample& s) {
     bool got = false;
     ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
         if (g_ready) {
-            s.n = g_n;
+            s.n = ++s_taken;
             s.at_ms = g_sample_ms;
             s.y = g_y;
             s.pot = g_pot;

@@ -7,7 +7,7 @@
 #include <stdint.h>
 
 struct Sample {
-    uint32_t n;         // sample index since boot
+    uint32_t n;         // sample index since boot (samples the main loop took; see sampler_overruns)
     uint16_t at_ms;     // tick of the sampling instant (wraps; only differences are used)
     uint16_t y;         // ADC code of the plant
     uint16_t pot;       // ADC code of the potentiometer (if read)
