@@ -75,16 +75,25 @@ void Uart::pump_and_rearm() {
     }
 }
 
+// One 10-bit frame at the rate the firmware configured (UBRR0, U2X0), or the nominal rate before it has.
+uint64_t Uart::frame_cycles() const {
+    const uint8_t* d = sim_.avr()->data;
+    const uint32_t ubrr = uint32_t(d[0xC4] | ((d[0xC5] & 0x0F) << 8));
+    if (!(d[0xC1] & 0x10)) return frame_cycles_;  // RXEN off: not configured yet
+    const uint32_t per_bit = ((d[0xC0] & 0x02) ? 8u : 16u) * (ubrr + 1);
+    return uint64_t(per_bit) * 10;
+}
+
 bool Uart::pump(uint64_t cycle) {
     if (queue_.empty() || cycle < queue_.front().earliest || cycle < next_free_) return true;
     if (xoff_) {
         ++xoff_waits_;
-        next_free_ = cycle + frame_cycles_;  // try again one frame later
+        next_free_ = cycle + frame_cycles();  // try again one frame later
         return true;
     }
     const uint8_t b = queue_.front().value;
     queue_.pop_front();
-    next_free_ = cycle + frame_cycles_;
+    next_free_ = cycle + frame_cycles();
     avr_raise_irq(avr_io_getirq(sim_.avr(), AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT), b);
     return true;
 }

@@ -144,9 +144,16 @@ TEST(Harness, UartRoundTripAndLinePacing) {
                             new std::pair<Probe*, std::vector<uint64_t>*>(&p, &injected));
     EXPECT_EQ(p.ask("echo hello simavr"), "ok HELLO SIMAVR");
     ASSERT_EQ(injected.size(), std::string("echo hello simavr\n").size());
-    const uint64_t frame = 8000000ull * 10 / 38400;  // 2083 cycles: never faster than a real line
+    const uint64_t frame = 10 * 8 * (25 + 1);  // 10 bits at U2X, UBRR = 25 (38462 baud): 2080 cycles
     for (size_t i = 1; i < injected.size(); ++i) EXPECT_GE(injected[i] - injected[i - 1], frame);
     EXPECT_EQ(p.ask("set nosuch 1"), "err unknown parameter");
+    // the pacing follows the rate the firmware configured: UBRR0 = 51 with U2X is 19200 baud
+    p.board.sim().avr()->data[0xC4] = 51;
+    injected.clear();
+    p.board.uart().send_line("echo slower", p.board.sim().time());
+    p.wait_line(0.5);
+    ASSERT_GE(injected.size(), 5u);
+    for (size_t i = 1; i < injected.size(); ++i) EXPECT_GE(injected[i] - injected[i - 1], uint64_t(10 * 8 * 52));
 }
 
 TEST(Harness, EepromSurvivesPowerCyclesThroughTheFile) {

@@ -1,6 +1,7 @@
 // UART0 of the simulated board: every byte the firmware sends with its cycle, complete lines for
-// listeners, and bytes injected at scheduled times paced at the line rate (one 10-bit frame per byte,
-// never faster than a real line, and never while simavr signals XOFF). A pseudo-terminal mode exposes
+// listeners, and bytes injected at scheduled times paced at the line rate the firmware configured
+// (UBRR0, U2X0: one 10-bit frame per byte, never faster than a real line, never while simavr signals
+// XOFF). A pseudo-terminal mode exposes
 // the UART to real clients (picocom, avrdude, psctl, socat) through libsimavrparts' uart_pty.
 #pragma once
 #include <cstdint>
@@ -48,6 +49,7 @@ private:
     static void on_xon(::avr_irq_t*, uint32_t v, void* param);
     static void on_xoff(::avr_irq_t*, uint32_t v, void* param);
     bool pump(uint64_t cycle);
+    uint64_t frame_cycles() const;
     void pump_and_rearm();
 
     Simulator& sim_;
