@@ -13,6 +13,9 @@ namespace {
 Controller g_ctl;
 ParamSet g_params;
 uint16_t g_log_every, g_log_count, g_log_dropped;
+uint32_t g_last_sat_event_ms;  // saturation events are logged at most every kSatEventMs
+uint32_t g_uptime_ms;
+constexpr uint32_t kSatEventMs = 10000;  // EEPROM wear: <= 8640 ring writes a day
 ControlStatus g_last;
 
 // The sampler, the mode and the manual output follow the set; the law only when it changed.
@@ -63,6 +66,7 @@ void data_line(const Sample& s, int16_t w, int16_t u) {
 }  // namespace
 
 void control_init(const ParamSet& p) {
+    g_last_sat_event_ms = g_uptime_ms - kSatEventMs;  // the first one is logged
     g_ctl.set_limits(0, 1024);
     if (apply(p, true)) {  // a stored set the law refuses (cannot happen for a valid record): defaults
         ParamSet d;
@@ -104,8 +108,13 @@ void control_service() {
     const uint32_t delay = (uint32_t(g_params.get(ParamId::eps)) * uint32_t(g_params.get(ParamId::tv)) + 500) / 1000;
     sampler_apply(uint16_t(u), s.at_ms, uint16_t(delay));
     const int8_t sat = g_ctl.saturation();
-    if (sat != sat_before)
+    g_uptime_ms += uint32_t(g_params.get(ParamId::tv));
+    // Saturation can come and go every sample in a badly tuned loop: log it at most every 10 s so the
+    // EEPROM ring is not worn out (a cell lasts 100 000 writes).
+    if (sat != sat_before && g_uptime_ms - g_last_sat_event_ms >= kSatEventMs) {
+        g_last_sat_event_ms = g_uptime_ms;
         event(sat > 0 ? EventKind::sat_high : sat < 0 ? EventKind::sat_low : EventKind::sat_left);
+    }
     g_last = {s.n, w, int16_t(s.y), u, sat, g_ctl.mode(), g_log_dropped};
     if (g_log_every && ++g_log_count >= g_log_every) {
         g_log_count = 0;

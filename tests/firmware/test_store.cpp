@@ -150,3 +150,25 @@ TEST(FirmwareStore, HungMainLoopIsResetByTheWatchdogAndControlResumes) {
     EXPECT_TRUE(has_event(f, "watchdog"));
     std::remove(file.c_str());
 }
+
+TEST(FirmwareStore, SaturationEventsAreRateLimitedForTheEeprom) {
+    FirmwareBoard f;
+    // the setpoint potentiometer jumps between 0 and 5 V every 0.5 s: the output saturates twice a second
+    EXPECT_EQ(f.ask("set wsrc pot"), "ok wsrc=pot");
+    const size_t writes_before = f.board.eeprom().writes().size();
+    for (int k = 0; k < 60; ++k) {
+        f.run_until(0.5 + 0.5 * k);
+        f.board.adc().set_constant(4, k % 2 ? 0.0 : 5.0);
+    }
+    f.run_until(31.0);
+    int sat = 0;
+    f.ask("events");
+    f.run_until(f.board.sim().time() + 0.5);
+    for (const auto& l : f.lines)
+        if (l.rfind("ev ", 0) == 0 && l.find(" sat-") != std::string::npos) ++sat;
+    EXPECT_GE(sat, 2);
+    EXPECT_LE(sat, 4);  // one per 10 s of the 30 s, not 60
+    // and the EEPROM saw about that many event entries (8 bytes each, unchanged bytes skipped), plus
+    // the "param wsrc" entry still being written when the count started
+    EXPECT_LE(f.board.eeprom().writes().size() - writes_before, 8u * 6);
+}
