@@ -172,3 +172,28 @@ TEST(FirmwareStore, SaturationEventsAreRateLimitedForTheEeprom) {
     // the "param wsrc" entry still being written when the count started
     EXPECT_LE(f.board.eeprom().writes().size() - writes_before, 8u * 6);
 }
+
+TEST(FirmwareStore, OneCorruptSlotFallsBackToTheOtherWithAnEvent) {
+    const std::string file = tmp("oneslot");
+    std::remove(file.c_str());
+    std::string first;
+    {
+        FirmwareBoard f(file);
+        f.ask("set kr 2");
+        EXPECT_EQ(f.ask("save", 1.0).substr(0, 8), "ok saved");  // slot A, seq 1
+        first = f.ask("get");
+        f.ask("set kr 3");
+        EXPECT_EQ(f.ask("save", 1.0).substr(0, 8), "ok saved");  // slot B, seq 2
+        f.run_until(f.board.sim().time() + 0.3);
+        f.board.save_eeprom();
+    }
+    {
+        std::fstream io(file, std::ios::in | std::ios::out | std::ios::binary);
+        io.seekp(0x20 + 9);  // a byte inside slot B's record
+        io.put(char(0x5A));
+    }
+    FirmwareBoard f(file);
+    EXPECT_EQ(f.ask("get"), first);  // slot A's older set, not a mix and not the defaults
+    EXPECT_TRUE(has_event(f, "eeprom-corrupt"));
+    std::remove(file.c_str());
+}
