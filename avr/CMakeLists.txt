@@ -17,6 +17,15 @@ if(AVR_MCU STREQUAL "atmega88")
   target_link_libraries(controller_bench PRIVATE pscontrol)
   psc_avr_image(controller_bench)
 
+  # Flash per law: LTO folds the laws into one update(), so they are sized from a plain -Os compile of
+  # the controller (build/fw/controller_laws.sizes.txt, read by bench_controllers).
+  add_library(controller_laws_probe OBJECT ${PSC_ROOT}/lib/pscontrol/src/controller.cpp)
+  target_include_directories(controller_laws_probe PRIVATE ${PSC_ROOT}/lib/pscontrol/include)
+  target_compile_options(controller_laws_probe PRIVATE -fno-lto)
+  add_custom_target(controller_laws_sizes ALL
+    COMMAND ${AVR_NM} -C -S --size-sort -t d $<TARGET_OBJECTS:controller_laws_probe> > ${FW_OUTPUT_DIR}/controller_laws.sizes.txt
+    DEPENDS controller_laws_probe COMMAND_EXPAND_LISTS VERBATIM)
+
   # Links floats on purpose (see the file); checked by the test float_check_rejects_soft_float.
   add_executable(float_canary tests/float_canary.cpp)
   set_target_properties(float_canary PROPERTIES SUFFIX ".canary" RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/canary)

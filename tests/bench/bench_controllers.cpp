@@ -184,6 +184,25 @@ int main(int argc, char** argv) {
     }
     std::printf("\nFlash bytes of lib/pscontrol in this image (all five laws share them):\n");
     for (const auto& f : flash) std::printf("  %-50s %5u\n", f.first.c_str(), f.second);
+    // Per law, from a plain -Os compile of controller.cpp (LTO folds the laws into update()).
+    if (std::FILE* f = std::fopen((elf.substr(0, elf.find_last_of('/')) + "/controller_laws.sizes.txt").c_str(), "r")) {
+        unsigned step[3] = {0, 0, 0}, shared = 0;
+        char line[512];
+        while (std::fgets(line, sizeof line, f)) {
+            unsigned addr = 0, size = 0;
+            char type = 0;
+            int used = 0;
+            if (std::sscanf(line, "%u %u %c %n", &addr, &size, &type, &used) < 3) continue;
+            const std::string name = line + used;
+            if (name.find("step_ps") != std::string::npos) step[0] += size;
+            else if (name.find("step_euler") != std::string::npos) step[1] += size;
+            else if (name.find("step_recursive") != std::string::npos) step[2] += size;
+            else if (type == 'T' || type == 't') shared += size;
+        }
+        std::fclose(f);
+        std::printf("Per law without LTO: ps %u, euler-pi/pid %u, bilinear-pi/pid %u bytes of step code, plus %u shared "
+                    "(update, modes, limits)\n", step[0], step[1], step[2], shared);
+    }
     std::printf("AVR vs host outputs: %s (%d mismatching updates)\n", bad ? "DIFFERENT" : "identical", bad);
     return bad ? 1 : 0;
 }
