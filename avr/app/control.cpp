@@ -94,7 +94,6 @@ void control_set_log_every(uint16_t n) {
     g_log_every = n;
     g_log_count = 0;
 }
-uint16_t control_log_every() { return g_log_every; }
 
 void control_service() {
     Sample s;

@@ -14,7 +14,6 @@ const char* control_set(pscontrol::ParamId id, int32_t raw);
 const char* control_replace(const pscontrol::ParamSet& p);
 void control_service();  // call every main-loop pass
 void control_set_log_every(uint16_t n);  // 0 = off
-uint16_t control_log_every();
 
 struct ControlStatus {
     uint32_t n;

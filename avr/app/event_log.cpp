@@ -65,7 +65,6 @@ void events_service() {
 
 void events_note_sample(uint32_t n) { g_sample = n; }
 
-bool events_pending() { return g_count || g_writing; }
 uint16_t events_lost() { return g_lost; }
 
 uint8_t events_count() {

@@ -10,7 +10,6 @@ void events_init();                                    // reads the ring: contin
 void event(pscontrol::EventKind kind, uint8_t arg = 0);
 void events_note_sample(uint32_t n);  // the sample index events are stamped with
 void events_service();                                 // starts the next EEPROM write when the writer is idle
-bool events_pending();
 uint16_t events_lost();                                // RAM queue overflowed before they were persisted
 
 // Listing: events_list_begin(), then events_list_next() until false.

@@ -7,6 +7,7 @@
 #include "../drivers/uart.hpp"
 #include "control.hpp"
 #include "event_log.hpp"
+#include "sampler.hpp"
 #include "store.hpp"
 #include "text.hpp"
 #include "version.hpp"
@@ -79,12 +80,11 @@ void set_param(const char* name, const char* value) {
 }
 
 void status() {
-    // at most 112 characters: "ok mode=manual algo=bilinear-pid w=5000 y=5000 m=5000 sat=-1 n=4294967295
-    // drop=65535,65535,65535 reset=brown-out"
+    // at most 108 characters: "ok mode=manual w=5000 y=5000 m=5000 sat=-1 n=4294967295
+    // drop=65535,65535,65535,65535,65535 reset=brown-out" (the algorithm: get algo)
     const ControlStatus s = control_status();
     ok();
     put_param(ParamId::mode);
-    put_param(ParamId::algo);
     line_P(PSTR(" w="));
     line_u(counts_to_mv(s.w));
     line_P(PSTR(" y="));
@@ -101,6 +101,10 @@ void status() {
     line_u(uart_tx_dropped());
     line_c(',');
     line_u(s.log_dropped);
+    line_c(',');
+    line_u(events_lost());
+    line_c(',');
+    line_u(sampler_overruns());
     line_P(PSTR(" reset="));
     const uint8_t f = reset_flags();
     line_P(f & 0x01 ? PSTR("power-on") : f & 0x04 ? PSTR("brown-out") : f & 0x02 ? PSTR("external")

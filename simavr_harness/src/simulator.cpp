@@ -12,6 +12,7 @@
 #include <libelf.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdarg>
 #include <cstdio>
@@ -80,34 +81,29 @@ uint32_t elf_symbol(const std::string& path, const char* name, uint32_t* size = 
 
 }  // namespace
 
-// A periodic or one-shot callback on simavr's cycle timers; re-armed after every reset (simavr
-// drops its cycle timers in avr_reset, including the watchdog's).
+// A one-shot callback on simavr's cycle timers; re-armed after every reset (simavr drops its cycle
+// timers in avr_reset, including the watchdog's).
 struct Simulator::Timer {
     Simulator* sim;
-    uint64_t period;  // 0 = one-shot
-    uint64_t next;    // absolute cycle
-    std::function<bool(uint64_t)> fn;
+    uint64_t at;  // absolute cycle
+    std::function<void()> fn;
     bool alive = true;
 
-    static avr_cycle_count_t fire(avr_t* avr, avr_cycle_count_t when, void* param) {
+    static avr_cycle_count_t fire(avr_t*, avr_cycle_count_t, void* param) {
         auto* t = static_cast<Timer*>(param);
-        if (!t->alive) return 0;
-        const bool again = t->fn(when) && t->period;
-        if (!again) {
+        if (t->alive) {
             t->alive = false;
-            return 0;
+            auto fn = std::move(t->fn);  // the callback may add timers; it never outlives its Timer
+            fn();
         }
-        t->next = when + t->period;
-        (void)avr;
-        return t->next;
+        return 0;
     }
     void arm() {
         if (!alive) return;
         avr_t* avr = sim->avr_;
         avr_cycle_timer_cancel(avr, fire, this);
         const uint64_t now = avr->cycle;
-        if (next <= now) next = now + 1;
-        avr_cycle_timer_register(avr, next - now, fire, this);
+        avr_cycle_timer_register(avr, at > now ? at - now : 1, fire, this);
     }
 };
 
@@ -166,10 +162,6 @@ void Simulator::load_image(const std::string& path, bool bootloader) {
         avr_->frequency = frequency_;  // an .mmcu section must not change the clock we run at
         avr_->vcc = avr_->avcc = avr_->aref = 5000;
         if (bootloader) boot_address_ = fw->flashbase;
-#if ELF_SYMBOLS
-        for (uint32_t i = 0; i < fw->symbolcount; ++i)
-            if (fw->symbol[i]) symbols_.emplace_back(fw->symbol[i]->symbol, fw->symbol[i]->addr);
-#endif
         if (!bootloader) {
             // the stack may grow down to _end, the end of .data, .bss and .noinit
             const uint32_t end = elf_symbol(path, "_end");
@@ -213,12 +205,6 @@ bool Simulator::code_symbol(const std::string& name, uint32_t& address, uint32_t
 }
 void Simulator::load_bootloader(const std::string& path) { load_image(path, true); }
 
-uint16_t Simulator::symbol(const std::string& name) const {
-    for (const auto& s : symbols_)
-        if (s.first == name) return uint16_t(s.second & 0xFFFF);
-    return 0;
-}
-
 void Simulator::power_on() {
     avr_reset(avr_);
     for (uint16_t a = kSramStart; a <= kRamEnd; ++a) avr_->data[a] = kSramPattern;
@@ -258,25 +244,11 @@ void Simulator::warn(const std::string& w) {
     std::fprintf(stderr, "pssim: warning: %s\n", w.c_str());
 }
 
-void Simulator::every(uint64_t period, std::function<bool(uint64_t)> fn) {
-    auto t = std::make_unique<Timer>();
-    t->sim = this;
-    t->period = period;
-    t->next = avr_->cycle + period;
-    t->fn = std::move(fn);
-    t->arm();
-    timers_.push_back(std::move(t));
-}
-
 void Simulator::at_cycle(uint64_t cycle, std::function<void()> fn) {
     auto t = std::make_unique<Timer>();
     t->sim = this;
-    t->period = 0;
-    t->next = cycle;
-    t->fn = [fn = std::move(fn)](uint64_t) {
-        fn();
-        return false;
-    };
+    t->at = cycle;
+    t->fn = std::move(fn);
     t->arm();
     timers_.push_back(std::move(t));
 }
@@ -288,6 +260,12 @@ void Simulator::at_cycle(uint64_t cycle, std::function<void()> fn) {
 // reading can be inconsistent: a value counts only when three consecutive readings agree.
 void Simulator::watch_stack() {
     const uint16_t sp = uint16_t(avr_->data[kSpl] | (avr_->data[kSph] << 8));
+    if (bss_end_ && sp < kSramStart && overflow_reported_) {
+        // Into I/O space and the registers: simavr would go on and, once SP wraps, write outside its
+        // own memory. Stop the AVR here.
+        warn("stack overflow reached I/O space: the simulation is stopped");
+        avr_->state = cpu_Crashed;
+    }
     if (sp >= lowest_sp_) {
         low_readings_ = 0;
         return;
@@ -328,17 +306,24 @@ void Simulator::pace() {
 
 bool Simulator::run_until_cycle(uint64_t cycle) {
     stop_requested_ = false;
+    // fired timers are dropped here, outside any callback, so a long run does not keep thousands
+    timers_.erase(std::remove_if(timers_.begin(), timers_.end(), [](const auto& t) { return !t->alive; }),
+                  timers_.end());
     uint64_t since_pace = 0;
     while (avr_->cycle < cycle && !stop_requested_) {
         const uint64_t left = cycle - avr_->cycle;
         // up to 1000 cycles per avr_run (2.6x faster than one instruction per call); one instruction
-        // per call while profiling
-        avr_->run_cycle_limit = instruction_hook_ ? 1 : (left < 1000 ? left : 1000);
+        // per call while profiling, and once the stack is within 32 bytes of .bss (so that a runaway
+        // stack is caught before simavr lets SP wrap around)
+        const uint16_t sp = uint16_t(avr_->data[kSpl] | (avr_->data[kSph] << 8));
+        const bool close = bss_end_ && sp < bss_end_ + 32;
+        avr_->run_cycle_limit = (instruction_hook_ || close) ? 1 : (left < 1000 ? left : 1000);
         const uint64_t before = avr_->cycle;
         const uint32_t pc = avr_->pc;
         const int state = avr_run(avr_);
         watch_stack();
         if (instruction_hook_) instruction_hook_(pc, avr_->cycle - before);
+        if (avr_->state == cpu_Crashed) return false;
         if (state == cpu_Done || state == cpu_Crashed) return false;
         since_pace += avr_->cycle - before;
         if (realtime_speed_ > 0 && since_pace > frequency_ / 1000) {

@@ -87,7 +87,6 @@ uint64_t Uart::frame_cycles() const {
 bool Uart::pump(uint64_t cycle) {
     if (queue_.empty() || cycle < queue_.front().earliest || cycle < next_free_) return true;
     if (xoff_) {
-        ++xoff_waits_;
         next_free_ = cycle + frame_cycles();  // try again one frame later
         return true;
     }
@@ -96,13 +95,6 @@ bool Uart::pump(uint64_t cycle) {
     next_free_ = cycle + frame_cycles();
     avr_raise_irq(avr_io_getirq(sim_.avr(), AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT), b);
     return true;
-}
-
-std::string Uart::transmitted_text() const {
-    std::string s;
-    s.reserve(tx_.size());
-    for (const auto& b : tx_) s += char(b.value);
-    return s;
 }
 
 std::string Uart::open_pty(const std::string& link_path) {

@@ -18,7 +18,6 @@ struct Range {
     const char* name;
     uint32_t lo, hi;
     uint64_t cycles = 0, calls = 0, worst = 0, current = 0;
-    bool inside = false;
 };
 
 void run(const std::string& image, const std::string& mcu, const char* tv) {

@@ -11,7 +11,7 @@ TEST(FirmwareShell, EveryCommandAnswers) {
     FirmwareBoard f;
     EXPECT_EQ(f.ask("help").substr(0, 12), "ok help vers");
     EXPECT_EQ(f.ask("version"), "ok pscontrol 0.1.0");
-    EXPECT_EQ(f.ask("status").substr(0, 16), "ok mode=auto alg");
+    EXPECT_EQ(f.ask("status").substr(0, 17), "ok mode=auto w=0 ");
     EXPECT_EQ(f.ask("get"), "ok algo=ps mode=auto kr=1.000 ti=0.500 td=0.000 tv=0.110 eps=1.000 w=0.000 "
                             "m=0.000 wsrc=uart");
     EXPECT_EQ(f.ask("get kr"), "ok kr=1.000");

@@ -65,10 +65,6 @@ public:
     std::vector<TraceRow> trace(double dt_s = 0.001) const;
     void write_vcd(const std::string& path, double dt_s = 0.001) const;
 
-    // The last w and m the firmware reported (V); NaN before the first data line.
-    double reported_w() const { return w_V_; }
-    double reported_m() const { return m_V_; }
-
 private:
     void parse_data_line(double t, const std::string& line);
 

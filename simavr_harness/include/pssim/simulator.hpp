@@ -30,7 +30,7 @@ enum class ResetKind { power_on, external, watchdog };
 struct StackReport {
     uint16_t bss_end = 0;       // first free SRAM byte after .data/.bss (data-space address)
     uint16_t ramend = 0x4FF;
-    uint16_t lowest_sp = 0;     // the lowest SP seen by the periodic watch
+    uint16_t lowest_sp = 0;     // the lowest SP the watch saw
     uint16_t high_water = 0;    // lowest SRAM address the stack wrote to (from the paint)
     int free_bytes() const { return int(high_water) - int(bss_end); }
     bool overflowed = false;
@@ -82,8 +82,6 @@ public:
     // The address and size of a code symbol of the application ELF (via libelf); false if absent.
     bool code_symbol(const std::string& name, uint32_t& address, uint32_t& size) const;
 
-    // Calls fn every `period` cycles (first call after one period) until it returns false.
-    void every(uint64_t period, std::function<bool(uint64_t cycle)> fn);
     // Calls fn once at an absolute cycle (>= now).
     void at_cycle(uint64_t cycle, std::function<void()> fn);
 
@@ -97,7 +95,6 @@ public:
     avr_t* avr() { return avr_; }
     const avr_t* avr() const { return avr_; }
     uint8_t data(uint16_t addr) const;
-    uint16_t symbol(const std::string& name) const;  // data/flash address of an ELF symbol, 0 if none
 
 private:
     struct Timer;
@@ -119,7 +116,6 @@ private:
     uint64_t cycle_start_ = 0;
     std::vector<std::unique_ptr<Timer>> timers_;
     std::unique_ptr<ResetHook> hook_;
-    std::vector<std::pair<std::string, uint32_t>> symbols_;
     std::vector<std::string> warnings_;
     std::function<void(uint32_t, uint64_t)> instruction_hook_;
     std::string app_path_;

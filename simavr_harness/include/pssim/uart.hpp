@@ -37,8 +37,6 @@ public:
     void on_line(LineFn fn) { line_listeners_.push_back(std::move(fn)); }
     void on_byte(std::function<void(uint64_t cycle, uint8_t b)> fn) { byte_listeners_.push_back(std::move(fn)); }
     const std::vector<UartByte>& transmitted() const { return tx_; }
-    std::string transmitted_text() const;
-    uint64_t dropped_while_xoff() const { return xoff_waits_; }
 
     // Real clients: a pty whose name is returned and linked from `link_path` (if not empty).
     std::string open_pty(const std::string& link_path);
@@ -61,7 +59,6 @@ private:
     std::deque<Pending> queue_;
     uint64_t next_free_ = 0;
     bool xoff_ = false;
-    uint64_t xoff_waits_ = 0;
     std::vector<UartByte> tx_;
     std::string line_;
     std::vector<LineFn> line_listeners_;
