@@ -1,6 +1,6 @@
 # The AVR side, configured by the top-level build as an ExternalProject with cmake/avr-gcc.cmake.
 cmake_minimum_required(VERSION 3.16)
-project(pscontrol_avr CXX C)
+project(pscontrol_avr CXX C ASM)
 
 get_filename_component(PSC_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
 if(NOT FW_OUTPUT_DIR)

@@ -10,7 +10,7 @@ function(psc_avr_image target)
                         RUNTIME_OUTPUT_DIRECTORY ${_dir})
   target_link_options(${target} PRIVATE "-Wl,-Map=${_dir}/${_name}.map")
   add_custom_command(TARGET ${target} POST_BUILD
-    COMMAND ${AVR_OBJCOPY} -O ihex -R .eeprom -R .fuse -R .lock -R .signature ${_dir}/${_name}.elf ${_dir}/${_name}.hex
+    COMMAND ${AVR_OBJCOPY} -O ihex --set-start=0 -R .eeprom -R .fuse -R .lock -R .signature ${_dir}/${_name}.elf ${_dir}/${_name}.hex
     COMMAND ${CMAKE_COMMAND} -DELF=${_dir}/${_name}.elf -DNM=${AVR_NM} -DSIZE=${AVR_SIZE}
             -DMCU=${AVR_MCU} -DREPORT=${_dir}/${_name}.size.txt
             -P ${PSC_ROOT}/cmake/check-avr-image.cmake

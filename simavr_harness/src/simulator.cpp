@@ -117,6 +117,7 @@ struct Simulator::ResetHook {
         uint32_t f = 0;
         avr_ioctl(s->avr_, AVR_IOCTL_UART_SET_FLAGS('0'), &f);
         for (auto& t : s->timers_) t->arm();
+        s->arm_chunk_bound();
     }
 };
 
@@ -276,6 +277,16 @@ void Simulator::warn(const std::string& w) {
         if (x == w) return;
     warnings_.push_back(w);
     std::fprintf(stderr, "pssim: warning: %s\n", w.c_str());
+}
+
+namespace {
+constexpr avr_cycle_count_t kChunkCycles = 1000;
+avr_cycle_count_t chunk_bound(avr_t*, avr_cycle_count_t when, void*) { return when + kChunkCycles; }
+}  // namespace
+
+void Simulator::arm_chunk_bound() {
+    avr_cycle_timer_cancel(avr_, chunk_bound, this);
+    avr_cycle_timer_register(avr_, kChunkCycles, chunk_bound, this);
 }
 
 void Simulator::at_cycle(uint64_t cycle, std::function<void()> fn) {

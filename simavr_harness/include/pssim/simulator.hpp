@@ -108,6 +108,10 @@ private:
     struct ResetHook;
     void load_image(const std::string& path, bool bootloader);
     void pace();
+    // simavr 1.6 runs a polling loop with interrupts off up to its next cycle timer in one avr_run,
+    // whatever run_cycle_limit says: with only Timer1 at /1024 that is 2^26 cycles (8.4 s). A recurring
+    // timer bounds every chunk (docs/simulation.md).
+    void arm_chunk_bound();
     void watch_stack();
 
     avr_t* avr_ = nullptr;

@@ -1,0 +1,47 @@
+/* The one description of the boot section, the application's validity record and the hand-over between
+ * the application and the bootloader (psboot). Plain preprocessor definitions, so that the bootloader
+ * (assembler) and the application (C++, through boot_layout.hpp) read the same numbers. They follow from
+ * avr-libc's device header (FLASHEND, SPM_PAGESIZE, RAMSTART) and PSC_BOOT_BYTES, which CMake passes;
+ * docs/bootloader.md draws the map. */
+#ifndef PSC_BOOT_LAYOUT_H
+#define PSC_BOOT_LAYOUT_H
+#include <avr/io.h>
+
+#ifndef PSC_BOOT_BYTES
+#define PSC_BOOT_BYTES 1024 /* BOOTSZ = 512 words */
+#endif
+
+#define BOOT_START (FLASHEND + 1 - PSC_BOOT_BYTES)   /* 0x1C00 (ATmega88), 0x3C00 (ATmega168) */
+#define BOOT_RECORD_ADDR (BOOT_START - SPM_PAGESIZE) /* the validity record's page */
+#define BOOT_APP_LIMIT BOOT_RECORD_ADDR              /* the application: [0, BOOT_APP_LIMIT) */
+
+/* The validity record at BOOT_RECORD_ADDR: three words, magic, length, crc (the rest of the page 0xFF).
+ *   magic 0xFFFF (erased): no upload ever ran -> the application is valid if its first word is
+ *                          programmed (ISP, or preloaded together with the bootloader)
+ *   IN_PROGRESS:           an upload started and did not finish -> never start the application
+ *   VALID:                 an upload finished: `length` bytes from 0 with CRC-16/CCITT-FALSE `crc` */
+#define BOOT_RECORD_VALID 0xC0DE
+#define BOOT_RECORD_IN_PROGRESS 0x0B5E
+#define BOOT_RECORD_MAGIC 0
+#define BOOT_RECORD_LENGTH 2
+#define BOOT_RECORD_CRC 4
+
+/* The hand-over, in the first SRAM bytes (SRAM survives a reset; the application's .data starts after
+ * BOOT_HANDOVER_BYTES, so none of its variables lands here): a marker word, then a cause byte.
+ *   marker BOOT_MARKER:    the application's `boot` (or its STK500 sync detector) asks for the
+ *                          bootloader and lets the watchdog reset the chip;
+ *   marker BOOT_LISTENING: the bootloader was listening with the watchdog as its timeout, or finished an
+ *                          upload, and reset the chip on purpose; the cause byte holds the flags to report.
+ * The bootloader clears MCUSR (it must, to switch the watchdog off) and hands the reset flags to the
+ * application in GPIOR0, with BOOT_UPLOADED set when an upload has just finished and BOOT_REQUESTED when
+ * the application asked for the bootloader. */
+#define BOOT_HANDOVER_ADDR RAMSTART
+#define BOOT_HANDOVER_BYTES 4
+#define BOOT_HANDOVER_MARKER 0
+#define BOOT_HANDOVER_CAUSE 2
+#define BOOT_MARKER 0xB007
+#define BOOT_LISTENING 0x5EED
+#define BOOT_UPLOADED 0x80
+#define BOOT_REQUESTED 0x40
+
+#endif
