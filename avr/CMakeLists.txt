@@ -15,7 +15,7 @@ add_subdirectory(${PSC_ROOT}/bootloader ${CMAKE_BINARY_DIR}/bootloader)
 set(PSCONTROL_SOURCES
   app/control.cpp app/ee_writer.cpp app/event_log.cpp app/main.cpp app/sampler.cpp app/shell.cpp
   app/store.cpp app/text.cpp
-  drivers/adc.cpp drivers/pwm.cpp drivers/reset_cause.cpp drivers/tick.cpp drivers/uart.cpp)
+  drivers/adc.cpp drivers/bootloader.cpp drivers/pwm.cpp drivers/reset_cause.cpp drivers/tick.cpp drivers/uart.cpp)
 
 # The application knows where the bootloader is (boot_layout.hpp), and the linker refuses an image that
 # would reach the validity record's page below the boot section.
@@ -23,6 +23,10 @@ function(psc_app_limits target)
   target_compile_definitions(${target} PRIVATE PSC_BOOT_BYTES=${PSC_BOOT_BYTES} PSC_APP_LIMIT=${PSC_APP_LIMIT})
   target_include_directories(${target} PRIVATE ${PSC_ROOT}/bootloader)
   target_link_options(${target} PRIVATE -Wl,--defsym=__TEXT_REGION_LENGTH__=${PSC_APP_LIMIT})
+  # .data after the hand-over area at the start of SRAM (boot_layout.h; checked in boot_layout_check.cpp)
+  target_compile_definitions(${target} PRIVATE PSC_HANDOVER_BYTES=${PSC_HANDOVER_BYTES})
+  math(EXPR _data_start "0x800100 + ${PSC_HANDOVER_BYTES}" OUTPUT_FORMAT HEXADECIMAL)
+  target_link_options(${target} PRIVATE -Wl,--section-start=.data=${_data_start})
   # boot_layout.hpp's static_assert ties this number to avr-libc's FLASHEND and SPM_PAGESIZE
   target_sources(${target} PRIVATE ${PSC_ROOT}/bootloader/boot_layout_check.cpp)
 endfunction()

@@ -13,6 +13,8 @@ set(_page_atmega328p 128)
 # The application: [0, PSC_APP_LIMIT), below the validity record's page under the boot section.
 math(EXPR PSC_APP_LIMIT "${_flash_${AVR_MCU}} - ${PSC_BOOT_BYTES} - ${_page_${AVR_MCU}}")
 set(PSC_APP_LIMIT ${PSC_APP_LIMIT} PARENT_SCOPE)
+# The application's .data starts after the bootloader hand-over at the start of SRAM (boot_layout.h).
+set(PSC_HANDOVER_BYTES 4 PARENT_SCOPE)
 math(EXPR _boot_start "${_flash_${AVR_MCU}} - ${PSC_BOOT_BYTES}" OUTPUT_FORMAT HEXADECIMAL)
 
 add_executable(psboot ${CMAKE_CURRENT_SOURCE_DIR}/psboot.S)

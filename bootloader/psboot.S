@@ -129,6 +129,8 @@ serial_init:
 
 command:
     rcall get
+    cpi r24, CRC_EOP           /* never a command: a stray end of one whose start was lost. Skipped, */
+    breq command               /* so that a stream of syncs falls back in step */
     mov r18, r24
     ldi r30, lo8(arguments)    /* the number of argument bytes: r25 */
     ldi r31, hi8(arguments)

@@ -7,6 +7,7 @@
 #include <avr/wdt.h>
 
 #include "../drivers/adc.hpp"
+#include "boot_layout.h"
 #include "../drivers/pwm.hpp"
 #include "../drivers/reset_cause.hpp"
 #include "../drivers/tick.hpp"
@@ -24,10 +25,12 @@ namespace {
 
 void log_reset_cause() {
     const uint8_t f = reset_flags();
-    if (f & 0x01) event(EventKind::reset_power_on);
+    if (f & BOOT_REQUESTED) event(EventKind::bootloader);  // a reset we asked for, not a fault
+    else if (f & 0x01) event(EventKind::reset_power_on);
     else if (f & 0x04) event(EventKind::reset_brown_out);
     else if (f & 0x02) event(EventKind::reset_external);
     else if (f & 0x08) event(EventKind::reset_watchdog);
+    if (f & BOOT_UPLOADED) event(EventKind::upgraded);
 }
 
 // The stored parameters, or the documented defaults (with an event saying why).

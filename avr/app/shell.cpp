@@ -3,8 +3,10 @@
 #include <avr/pgmspace.h>
 #include <string.h>
 
+#include "../drivers/bootloader.hpp"
 #include "../drivers/reset_cause.hpp"
 #include "../drivers/uart.hpp"
+#include "boot_layout.h"
 #include "control.hpp"
 #include "event_log.hpp"
 #include "sampler.hpp"
@@ -107,7 +109,7 @@ void status() {
     line_u(sampler_overruns());
     line_P(PSTR(" reset="));
     const uint8_t f = reset_flags();
-    line_P(f & 0x01 ? PSTR("power-on") : f & 0x04 ? PSTR("brown-out") : f & 0x02 ? PSTR("external")
+    line_P(f & BOOT_REQUESTED ? PSTR("bootloader") : f & 0x01 ? PSTR("power-on") : f & 0x04 ? PSTR("brown-out") : f & 0x02 ? PSTR("external")
                                                                    : f & 0x08 ? PSTR("watchdog") : PSTR("unknown"));
     line_send();
 }
@@ -242,7 +244,12 @@ void run(char* line) {
                         "events log on|off|every N boot"));
             line_send();
             return;
-        case c_boot: return err(PSTR("no bootloader in this build"));
+        case c_boot:
+            if (!bootloader_present()) return err(PSTR("no bootloader"));
+            ok();
+            line_P(PSTR(" boot"));
+            line_send();
+            bootloader_enter();
         default:
 #if PSC_TEST_HOOKS
             if (!strcmp_P(word, PSTR("test-hang")))  // test images only: stop feeding the watchdog
@@ -290,6 +297,9 @@ void shell_service() {
         } else if (g_len >= kInputMax) {
             g_overlong = true;  // discard the rest of the line
         } else {
+            // avrdude's STK500 sync ("0 ") at the start of a line: an upload is starting, reset into the
+            // bootloader (its next syncs are answered there)
+            if (g_len == 1 && g_in[0] == '0' && c == ' ' && bootloader_present()) bootloader_enter();
             if (uint8_t(c) < 0x20 || uint8_t(c) > 0x7E) g_bad_char = true;
             g_in[g_len++] = c;
         }

@@ -1,7 +1,8 @@
-// The reset cause, read from MCUSR before anything else runs (.init3), then cleared; the watchdog is
-// switched off there too (after a watchdog reset it stays on with the shortest timeout). A bootloader
-// that runs first hands MCUSR over in GPIOR0 instead (docs/bootloader.md).
+// The reset cause, read before anything else runs (.init3), then cleared; the watchdog is switched off
+// there too (after a watchdog reset it stays on with the shortest timeout). When the bootloader ran first
+// it has cleared MCUSR and hands the flags over in GPIOR0, with its own bits (bootloader/boot_layout.h).
 #pragma once
 #include <stdint.h>
 
-uint8_t reset_flags();  // MCUSR bits: PORF 0, EXTRF 1, BORF 2, WDRF 3
+// MCUSR bits PORF 0, EXTRF 1, BORF 2, WDRF 3; BOOT_REQUESTED 0x40, BOOT_UPLOADED 0x80 from the bootloader
+uint8_t reset_flags();

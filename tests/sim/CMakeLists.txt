@@ -4,8 +4,10 @@ target_link_libraries(sim_tests PRIVATE pssim GTest::gtest_main)
 target_include_directories(sim_tests PRIVATE ../support)
 target_compile_definitions(sim_tests PRIVATE PROBE_ELF="${FW_OUTPUT_DIR}/harness_probe.elf"
                                              PSSIM_BIN="$<TARGET_FILE:pssim_cli>"
-                                             BOOT_M88_HEX="${FW_OUTPUT_DIR}/psboot-atmega88.hex")
-add_dependencies(sim_tests avr_images pssim_cli)
+                                             BOOT_M88_HEX="${FW_OUTPUT_DIR}/psboot-atmega88.hex"
+                                             BOOT_HEX="${FW_OUTPUT_DIR}/psboot.hex"
+                                             APP_HEX="${FW_OUTPUT_DIR}/pscontrol.hex")
+add_dependencies(sim_tests avr_images avr_app_images pssim_cli)
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 30)
 
 # A real client on the pseudo-terminal: socat talks to pssim --pty.

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pssim/board.hpp"
+#include "stk500_client.hpp"
 
 using namespace pssim;
 
@@ -109,4 +110,161 @@ TEST(Bootloader, RandomBytesWriteNothing) {
     for (int attempt = 0; attempt < 100 && !in_sync; ++attempt)
         in_sync = b.exchange(cmd({0x30, 0x20}), 0.01) == std::vector<uint8_t>{0x14, 0x10};
     EXPECT_TRUE(in_sync);
+}
+
+// ---- The product: psboot and the application on the ATmega168, driven like avrdude (stk500_client.hpp) ----
+
+namespace {
+
+constexpr uint16_t kPage = 128;  // ATmega168
+
+struct ProductBoard {
+    pssim::Board board;
+    stk::Client client{board};
+    std::vector<std::string> lines;
+    explicit ProductBoard(const std::string& application)
+        : board(pssim::BoardOptions{application, BOOT_HEX, "", false, ""}) {
+        board.uart().on_line([this](double, const std::string& l) { lines.push_back(l); });
+        board.start();
+    }
+    // The application's greeting seen within `seconds` (from now).
+    bool app_starts_within(double seconds) {
+        lines.clear();
+        const double end = board.sim().time() + seconds;
+        while (board.sim().time() < end) {
+            board.sim().run_for(0.01);
+            for (const auto& l : lines)
+                if (l.find("pscontrol") != std::string::npos && l.find("ready") != std::string::npos) return true;
+        }
+        return false;
+    }
+    std::string ask(const std::string& command) {
+        lines.clear();
+        board.uart().send_line(command, board.sim().time());
+        for (int i = 0; i < 200 && lines.empty(); ++i) board.sim().run_for(0.001);
+        return lines.empty() ? "" : lines.front();
+    }
+    std::vector<uint8_t> flash(uint32_t from, uint32_t n) {
+        const uint8_t* f = board.sim().avr()->flash;
+        return std::vector<uint8_t>(f + from, f + from + n);
+    }
+    bool resident() { return client.in_sync_ok({0x30, 0x20}); }
+};
+
+}  // namespace
+
+TEST(Bootloader, UploadsVerifiesAndStartsTheApplication) {
+    ProductBoard b("");
+    const auto image = stk::read_hex(APP_HEX);
+    ASSERT_TRUE(b.client.begin());
+    ASSERT_TRUE(b.client.write_flash(image, kPage));
+    ASSERT_TRUE(b.client.verify_flash(image, kPage));
+    ASSERT_TRUE(b.client.end());
+    EXPECT_TRUE(b.app_starts_within(0.2));
+    EXPECT_EQ(b.flash(0, uint32_t(image.size())), image);
+    // the application got the reset cause through the hand-over, and logged the upgrade
+    EXPECT_NE(b.ask("status").find("reset=power-on"), std::string::npos);
+    b.ask("events");
+    b.board.sim().run_for(0.2);
+    bool upgraded = false;
+    for (const auto& l : b.lines) upgraded |= l.find("upgraded") != std::string::npos;
+    EXPECT_TRUE(upgraded);
+}
+
+TEST(Bootloader, EntryRules) {
+    ProductBoard b(APP_HEX);  // programmed by ISP together with the bootloader: no record
+    // power-on: listens about 1 s, then the application
+    EXPECT_FALSE(b.app_starts_within(0.9));
+    EXPECT_TRUE(b.app_starts_within(0.3));
+    b.ask("boot");  // `boot`: the bootloader listens ~8 s (it answers syncs), then the application again
+    b.board.sim().run_for(0.1);
+    EXPECT_TRUE(b.resident());
+    EXPECT_TRUE(b.app_starts_within(9.0));
+    EXPECT_NE(b.ask("status").find("reset=bootloader"), std::string::npos);
+    // avrdude's sync at the start of a line: the application resets into the bootloader
+    b.board.uart().send("0 ", b.board.sim().time());
+    b.board.sim().run_for(0.1);
+    EXPECT_TRUE(b.resident());
+}
+
+TEST(Bootloader, AWatchdogResetStartsTheApplicationAtOnce) {
+    ProductBoard b(APP_HEX);
+    ASSERT_TRUE(b.app_starts_within(1.5));
+    b.board.sim().avr()->data[0x54] = 0;
+    b.board.uart().send_line("set algo ps", b.board.sim().time());  // any traffic; then stop the watchdog food
+    b.board.sim().run_for(0.05);
+    // a real watchdog reset: MCUSR = WDRF, no hand-over marker
+    avr_reset(b.board.sim().avr());
+    b.board.sim().avr()->data[0x54] = 0x08;
+    b.board.sim().avr()->pc = b.board.sim().boot_address();
+    EXPECT_TRUE(b.app_starts_within(0.05));
+    EXPECT_NE(b.ask("status").find("reset=watchdog"), std::string::npos);
+}
+
+TEST(Bootloader, LineDroppedMidUploadLeavesTheBootloaderResident) {
+    ProductBoard b(APP_HEX);
+    const auto image = stk::read_hex(APP_HEX);
+    ASSERT_TRUE(b.client.begin());
+    for (uint32_t a = 0; a < 20 * kPage; a += kPage) ASSERT_TRUE(b.client.program_page('F', a, image.data() + a, kPage));
+    // the client is gone: the listening times out, and the half-written application never starts
+    EXPECT_FALSE(b.app_starts_within(3.0));
+    b.board.power_cycle();
+    EXPECT_FALSE(b.app_starts_within(3.0));
+    EXPECT_TRUE(b.resident());
+    // a new upload succeeds and starts
+    ASSERT_TRUE(b.client.begin());
+    ASSERT_TRUE(b.client.write_flash(image, kPage));
+    ASSERT_TRUE(b.client.end());
+    EXPECT_TRUE(b.app_starts_within(0.2));
+}
+
+TEST(Bootloader, PowerCutInsideAPageWriteNeverStartsAPartialApplication) {
+    ProductBoard b(APP_HEX);
+    const auto image = stk::read_hex(APP_HEX);
+    const uint32_t cut_page = 7 * kPage;
+    // cut the power between the page's erase and its write: right after `out SPMCSR` with PGWRT|SPMEN,
+    // before the `spm` (simavr completes SPM instantly, so this is the inside of the write)
+    uint8_t previous = 0;
+    bool cut = false;
+    b.board.sim().set_instruction_hook([&](uint32_t, uint64_t) {
+        const avr_t* avr = b.board.sim().avr();
+        const uint8_t spmcsr = avr->data[0x57];
+        const uint16_t z = uint16_t(avr->data[30] | avr->data[31] << 8);
+        if (!cut && spmcsr == 0x05 && previous != 0x05 && z == cut_page) {
+            cut = true;
+            b.client.stop();
+        }
+        previous = spmcsr;
+    });
+    ASSERT_TRUE(b.client.begin());
+    b.client.write_flash(image, kPage);
+    ASSERT_TRUE(cut);
+    EXPECT_EQ(b.flash(cut_page, kPage), std::vector<uint8_t>(kPage, 0xFF));  // erased, not yet written
+    b.board.sim().set_instruction_hook(nullptr);
+    b.client.resume();
+    b.board.power_cycle();
+    EXPECT_FALSE(b.app_starts_within(3.0));
+    EXPECT_TRUE(b.resident());
+    ASSERT_TRUE(b.client.begin());
+    ASSERT_TRUE(b.client.write_flash(image, kPage));
+    ASSERT_TRUE(b.client.end());
+    EXPECT_TRUE(b.app_starts_within(0.2));
+    EXPECT_EQ(b.flash(0, uint32_t(image.size())), image);
+}
+
+TEST(Bootloader, AFlippedBitInTheApplicationKeepsTheBootloaderResident) {
+    ProductBoard b("");
+    const auto image = stk::read_hex(APP_HEX);
+    ASSERT_TRUE(b.client.begin());
+    ASSERT_TRUE(b.client.write_flash(image, kPage));
+    ASSERT_TRUE(b.client.end());
+    ASSERT_TRUE(b.app_starts_within(0.2));
+    // the same flash after a power cycle starts (after the 1 s listening) ...
+    b.board.power_cycle();
+    EXPECT_TRUE(b.app_starts_within(1.5));
+    // ... one flipped bit anywhere in what was written does not
+    b.board.sim().avr()->flash[0x2345] ^= 0x10;
+    b.board.power_cycle();
+    EXPECT_FALSE(b.app_starts_within(3.0));
+    EXPECT_TRUE(b.resident());
 }

@@ -13,7 +13,8 @@ const uint8_t kWidth[kParamCount] PSC_FLASH = {1, 1, 2, 4, 4, 2, 2, 2, 2, 1};
 const char kEventNames[][16] PSC_FLASH = {
     "none",     "power-on",  "external", "brown-out",  "watchdog",      "mode-auto",
     "mode-manual", "param",  "saved",    "loaded",     "defaults",      "eeprom-blank",
-    "eeprom-corrupt", "sat-high", "sat-low", "sat-left", "rx-overflow"};
+    "eeprom-corrupt", "sat-high", "sat-low", "sat-left", "rx-overflow",
+    "bootloader", "upgraded"};
 
 }  // namespace
 

@@ -60,6 +60,8 @@ enum class EventKind : uint8_t {
     sat_low,
     sat_left,
     rx_overflow,
+    bootloader,  // the reset was a request for the bootloader (`boot`, or avrdude's STK500 sync)
+    upgraded,    // the bootloader has just written a new application
     count
 };
 #if !defined(__AVR__)
