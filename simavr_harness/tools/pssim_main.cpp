@@ -153,7 +153,16 @@ int run(const Options& o) {
     pssim::Board board(bo);
     board.use_plant(make_plant(o.plant));
     if (o.verbose)
-        board.uart().on_line([](double t, const std::string& line) { std::fprintf(stderr, "%10.6f  %s\n", t, line.c_str()); });
+        board.uart().on_line([](double t, const std::string& line) {
+            // bytes outside printable ASCII (a bootloader's binary replies, NUL) as \xNN
+            std::string shown;
+            char esc[5];
+            for (unsigned char c : line) {
+                if (c >= 0x20 && c < 0x7F) shown += char(c);
+                else std::snprintf(esc, sizeof esc, "\\x%02X", c), shown += esc;
+            }
+            std::fprintf(stderr, "%10.6f  %s\n", t, shown.c_str());
+        });
     board.start();
 
     if (!o.pty.empty()) {
@@ -259,7 +268,7 @@ int main(int argc, char** argv) {
     app.add_option("--plant", o.plant, "rc | first:K,T | fopdt:K,L,T | second:K,wn,zeta")->capture_default_str();
     app.add_option("--mcu", o.mcu, "atmega168 | atmega88 | atmega328p [from the ELF; atmega168 for HEX]");
     app.add_flag("--strict", o.strict, "fail when the firmware uses Timer1 in a way simavr 1.6 emulates wrongly");
-    app.add_flag("-v,--verbose", o.verbose, "print every line the firmware sends, with its simulated time");
+    app.add_flag("-v,--verbose", o.verbose, "print every line the firmware sends, with its simulated time (other bytes as \\xNN)");
     app.add_flag("--bench", o.bench, "print simulated seconds per wall second, harness vs bare libsimavr");
     try {
         app.parse(argc, argv);

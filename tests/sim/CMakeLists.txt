@@ -15,3 +15,12 @@ find_program(SOCAT socat REQUIRED)
 add_test(NAME pty_roundtrip_with_socat
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pty_roundtrip.sh $<TARGET_FILE:pssim_cli> ${FW_OUTPUT_DIR}/harness_probe.elf)
 set_tests_properties(pty_roundtrip_with_socat PROPERTIES TIMEOUT 60)
+
+# The real avrdude (Debian's) against psboot in pssim over the pty, in real time (tests/sim/avrdude_upload.sh).
+find_program(AVRDUDE avrdude REQUIRED)
+foreach(_case fresh running interrupted bootsection)
+  add_test(NAME avrdude_upload_${_case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/avrdude_upload.sh ${_case} $<TARGET_FILE:pssim_cli>
+            ${FW_OUTPUT_DIR}/psboot.hex ${FW_OUTPUT_DIR}/pscontrol.hex)
+  set_tests_properties(avrdude_upload_${_case} PROPERTIES TIMEOUT 150)
+endforeach()

@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# The real avrdude (Debian's 7.1, -c arduino) against psboot in pssim over the pseudo-terminal, in real time.
+# Usage: avrdude_upload.sh CASE PSSIM BOOT_HEX APP_HEX
+#   fresh       empty flash: upload + verify, the application then holds the closed loop; EEPROM write and
+#               read-back; the signature
+#   running     the application runs: upload without a reset (its STK500 sync detector)
+#   interrupted avrdude killed mid-upload: the bootloader stays, a second upload succeeds and starts
+#   bootsection a HEX with bytes in the boot section: refused, the bootloader intact afterwards
+set -euo pipefail
+case_=$1 pssim=$2 boot=$3 app=$4
+work=$(mktemp -d)
+link=$work/board
+sim_pid=
+cleanup() {
+    [ -n "$sim_pid" ] && kill "$sim_pid" 2>/dev/null || true
+    [ -n "$sim_pid" ] && wait "$sim_pid" 2>/dev/null || true
+    rm -rf "$work"
+}
+trap cleanup EXIT
+
+# pssim with the bootloader (and the application preloaded if given), -v: every line the firmware sends
+start_sim() {
+    local firmware=$1
+    "$pssim" --firmware "$firmware" --bootloader "$boot" --pty "$link" --duration 120 -v >"$work/sim.log" 2>&1 &
+    sim_pid=$!
+    for _ in $(seq 100); do [ -e "$link" ] && break; sleep 0.1; done
+    [ -e "$link" ] || { echo "no pty link"; cat "$work/sim.log"; exit 1; }
+}
+avrdude_() {  # avrdude never gives up on a dead pty (docs/simulation.md): always under timeout
+    timeout 60 avrdude -c arduino -p m168 -P "$link" -b 38400 "$@" 2>&1 | grep -v TIOCMGET | tee -a "$work/avrdude.log"
+    return "${PIPESTATUS[0]}"
+}
+greetings() { grep -a -c "pscontrol .* ready" "$work/sim.log" || true; }
+wait_greeting() {  # $1: how many greetings to wait for, $2: seconds
+    for _ in $(seq $(( $2 * 10 ))); do [ "$(greetings)" -ge "$1" ] && return 0; sleep 0.1; done
+    echo "FAIL: the application did not start (greetings: $(greetings), wanted $1)"; tail -c 600 "$work/sim.log"; return 1
+}
+hex_line() {  # an Intel HEX data record: hex_line ADDRESS BYTE... (hex)
+    local addr=$1; shift
+    local sum=$(( $# + 0x${addr:0:2} + 0x${addr:2:2} )) data=""
+    for b in "$@"; do sum=$(( sum + 0x$b )); data+=$b; done
+    printf ':%02X%s00%s%02X\n' $# "$addr" "$data" $(( (256 - sum % 256) % 256 ))
+}
+ask() {  # one command line to the application, its reply lines on stdout
+    (sleep 0.2; printf '%s\n' "$1"; sleep "${2:-0.5}") | timeout 10 socat - "$link",raw,echo=0 | tr -d '\r'
+}
+
+case $case_ in
+fresh)
+    start_sim none
+    avrdude_ -U flash:w:"$app":i
+    grep -q "bytes of flash verified" "$work/avrdude.log" || { echo "FAIL: not verified"; exit 1; }
+    grep -q "device signature = 0x1e9406" "$work/avrdude.log" || { echo "FAIL: signature"; exit 1; }
+    wait_greeting 1 3
+    # the closed loop: the RC follows a 2.5 V setpoint
+    ask "set w 2.5" >/dev/null
+    sleep 3
+    status=$(ask status)
+    echo "status: $status"
+    y=$(sed -n 's/.* y=\([0-9]*\).*/\1/p' <<<"$status")
+    [ -n "$y" ] && [ "$y" -ge 2450 ] && [ "$y" -le 2550 ] || { echo "FAIL: y=$y mV, wanted 2500 +- 50"; exit 1; }
+    # EEPROM through the bootloader: the application's `boot`, then avrdude writes and reads back
+    { hex_line 00F0 DE AD BE EF; echo ":00000001FF"; } >"$work/ee.hex"
+    ask boot 0.2 | grep -q "ok boot" || { echo "FAIL: no 'ok boot'"; exit 1; }
+    avrdude_ -U eeprom:w:"$work/ee.hex":i -U eeprom:r:"$work/ee-back.hex":i
+    grep -q "bytes of eeprom verified" "$work/avrdude.log" || { echo "FAIL: EEPROM not verified"; exit 1; }
+    grep -qi "DEADBEEF" "$work/ee-back.hex" || { echo "FAIL: EEPROM read-back"; cat "$work/ee-back.hex"; exit 1; }
+    wait_greeting 2 3
+    ;;
+running)
+    start_sim "$app"
+    wait_greeting 1 3  # after the 1 s listening
+    ask "set w 1.5" >/dev/null
+    avrdude_ -U flash:w:"$app":i
+    grep -q "bytes of flash verified" "$work/avrdude.log" || { echo "FAIL: not verified"; exit 1; }
+    wait_greeting 2 3
+    ;;
+interrupted)
+    start_sim none
+    (timeout -s KILL 2.5 avrdude -c arduino -p m168 -P "$link" -b 38400 -U flash:w:"$app":i >"$work/killed.log" 2>&1) || true
+    grep -q "Writing" "$work/killed.log" || { echo "FAIL: avrdude was not writing when it was killed"; cat "$work/killed.log"; exit 1; }
+    if grep -q "bytes of flash written" "$work/killed.log"; then echo "FAIL: the upload finished before the kill"; exit 1; fi
+    sleep 3  # the bootloader's listening would have timed out by now
+    [ "$(greetings)" -eq 0 ] || { echo "FAIL: a partial application started"; exit 1; }
+    avrdude_ -U flash:w:"$app":i
+    grep -q "bytes of flash verified" "$work/avrdude.log" || { echo "FAIL: second upload not verified"; exit 1; }
+    wait_greeting 1 3
+    ;;
+bootsection)
+    start_sim none
+    avrdude_ -U flash:r:"$work/before.hex":i >/dev/null || true
+    { hex_line 3C00 01 02 03 04 05 06 07 08 09 0A 0B 0C 0D 0E 0F 10; echo ":00000001FF"; } >"$work/boot.hex"
+    if avrdude_ -D -U flash:w:"$work/boot.hex":i; then echo "FAIL: avrdude reported success"; exit 1; fi
+    avrdude_ -U flash:r:"$work/after.hex":i >/dev/null
+    cmp "$work/before.hex" "$work/after.hex" || { echo "FAIL: the flash changed"; exit 1; }
+    # and the boot section read back through the bootloader is the bootloader image
+    avr-objcopy -I ihex -O binary "$work/after.hex" "$work/after.bin"
+    avr-objcopy -I ihex -O binary "$boot" "$work/boot.bin"
+    cmp -n "$(stat -c %s "$work/boot.bin")" "$work/boot.bin" <(tail -c +$(( 0x3C00 + 1 )) "$work/after.bin") ||
+        { echo "FAIL: the boot section differs from $boot"; exit 1; }
+    ;;
+*) echo "unknown case $case_"; exit 2 ;;
+esac
+echo "PASS $case_"
