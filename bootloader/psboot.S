@@ -396,8 +396,10 @@ arm:
     sts BOOT_HANDOVER_ADDR + BOOT_HANDOVER_MARKER, r16
     ldi r16, hi8(BOOT_LISTENING)
     sts BOOT_HANDOVER_ADDR + BOOT_HANDOVER_MARKER + 1, r16
-watchdog:                     /* WDTCSR = r24, in the timed sequence */
-    ldi r16, _BV(WDCE) | _BV(WDE)
+watchdog:                     /* WDTCSR = r24, in the timed sequence; off first: simavr 1.6 keeps a */
+    ldi r16, _BV(WDCE) | _BV(WDE) /* running timeout when only the prescaler changes (docs/simulation.md) */
+    sts MEM(WDTCSR), r16
+    sts MEM(WDTCSR), r1
     sts MEM(WDTCSR), r16
     sts MEM(WDTCSR), r24
     ret

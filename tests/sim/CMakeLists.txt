@@ -24,3 +24,10 @@ foreach(_case fresh running interrupted bootsection)
             ${FW_OUTPUT_DIR}/psboot.hex ${FW_OUTPUT_DIR}/pscontrol.hex)
   set_tests_properties(avrdude_upload_${_case} PROPERTIES TIMEOUT 150)
 endforeach()
+
+# Upload time in simulated seconds (./run bench).
+add_executable(bench_upload bench_upload.cpp)
+target_link_libraries(bench_upload PRIVATE pssim)
+target_include_directories(bench_upload PRIVATE ../support)
+target_compile_definitions(bench_upload PRIVATE BOOT_HEX="${FW_OUTPUT_DIR}/psboot.hex" APP_HEX="${FW_OUTPUT_DIR}/pscontrol.hex")
+add_dependencies(bench_upload avr_app_images)

@@ -30,10 +30,13 @@ avrdude_() {  # avrdude never gives up on a dead pty (docs/simulation.md): alway
     timeout 60 avrdude -c arduino -p m168 -P "$link" -b 38400 "$@" 2>&1 | grep -v TIOCMGET | tee -a "$work/avrdude.log"
     return "${PIPESTATUS[0]}"
 }
-greetings() { grep -a -c "pscontrol .* ready" "$work/sim.log" || true; }
-wait_greeting() {  # $1: how many greetings to wait for, $2: seconds
-    for _ in $(seq $(( $2 * 10 ))); do [ "$(greetings)" -ge "$1" ] && return 0; sleep 0.1; done
-    echo "FAIL: the application did not start (greetings: $(greetings), wanted $1)"; tail -c 600 "$work/sim.log"; return 1
+# The application runs if it answers `status` (the bootloader answers text with STK500 NOSYNC bytes). Its
+# greeting is no proof: the same text is in the flash that avrdude reads back.
+app_running() { ask status | grep -q "^ok mode="; }
+wait_app() {  # $1: seconds
+    local end=$(( SECONDS + $1 ))
+    while [ $SECONDS -lt $end ]; do app_running && return 0; done
+    echo "FAIL: the application does not answer"; tail -c 600 "$work/sim.log"; return 1
 }
 hex_line() {  # an Intel HEX data record: hex_line ADDRESS BYTE... (hex)
     local addr=$1; shift
@@ -51,7 +54,7 @@ fresh)
     avrdude_ -U flash:w:"$app":i
     grep -q "bytes of flash verified" "$work/avrdude.log" || { echo "FAIL: not verified"; exit 1; }
     grep -q "device signature = 0x1e9406" "$work/avrdude.log" || { echo "FAIL: signature"; exit 1; }
-    wait_greeting 1 3
+    wait_app 5
     # the closed loop: the RC follows a 2.5 V setpoint
     ask "set w 2.5" >/dev/null
     sleep 3
@@ -65,15 +68,16 @@ fresh)
     avrdude_ -U eeprom:w:"$work/ee.hex":i -U eeprom:r:"$work/ee-back.hex":i
     grep -q "bytes of eeprom verified" "$work/avrdude.log" || { echo "FAIL: EEPROM not verified"; exit 1; }
     grep -qi "DEADBEEF" "$work/ee-back.hex" || { echo "FAIL: EEPROM read-back"; cat "$work/ee-back.hex"; exit 1; }
-    wait_greeting 2 3
+    wait_app 5
     ;;
 running)
     start_sim "$app"
-    wait_greeting 1 3  # after the 1 s listening
-    ask "set w 1.5" >/dev/null
+    sleep 1.5
+    wait_app 5  # after the 1 s listening
     avrdude_ -U flash:w:"$app":i
     grep -q "bytes of flash verified" "$work/avrdude.log" || { echo "FAIL: not verified"; exit 1; }
-    wait_greeting 2 3
+    wait_app 5
+    ask events 1 | grep -q " upgraded" || { echo "FAIL: no 'upgraded' event"; exit 1; }
     ;;
 interrupted)
     start_sim none
@@ -81,10 +85,10 @@ interrupted)
     grep -q "Writing" "$work/killed.log" || { echo "FAIL: avrdude was not writing when it was killed"; cat "$work/killed.log"; exit 1; }
     if grep -q "bytes of flash written" "$work/killed.log"; then echo "FAIL: the upload finished before the kill"; exit 1; fi
     sleep 3  # the bootloader's listening would have timed out by now
-    [ "$(greetings)" -eq 0 ] || { echo "FAIL: a partial application started"; exit 1; }
+    if app_running; then echo "FAIL: a partial application started"; exit 1; fi
     avrdude_ -U flash:w:"$app":i
     grep -q "bytes of flash verified" "$work/avrdude.log" || { echo "FAIL: second upload not verified"; exit 1; }
-    wait_greeting 1 3
+    wait_app 5
     ;;
 bootsection)
     start_sim none

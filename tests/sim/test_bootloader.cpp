@@ -268,3 +268,18 @@ TEST(Bootloader, AFlippedBitInTheApplicationKeepsTheBootloaderResident) {
     EXPECT_FALSE(b.app_starts_within(3.0));
     EXPECT_TRUE(b.resident());
 }
+
+TEST(Bootloader, EepromSessionFromTheRunningApplicationRestartsItAtOnce) {
+    ProductBoard b(APP_HEX);
+    ASSERT_TRUE(b.app_starts_within(1.5));
+    b.ask("boot");
+    b.board.sim().run_for(0.2);
+    ASSERT_TRUE(b.client.begin());
+    const uint8_t bytes[4] = {0xDE, 0xAD, 0xBE, 0xEF};
+    ASSERT_TRUE(b.client.program_page('E', 0x1F0, bytes, 4));
+    std::vector<uint8_t> back;
+    ASSERT_TRUE(b.client.read('E', 0x1F0, 4, back));
+    EXPECT_EQ(back, std::vector<uint8_t>(bytes, bytes + 4));
+    ASSERT_TRUE(b.client.end());
+    EXPECT_TRUE(b.app_starts_within(0.1));  // not after the 8 s listening
+}
