@@ -26,6 +26,7 @@ int main() {
     const double t2 = board.sim().time();
     if (!client.verify_flash(image, kPage)) return std::fprintf(stderr, "bench_upload: verify failed\n"), 1;
     const double t3 = board.sim().time();
+    started = false;  // the verify read the greeting's text out of the flash: only what follows counts
     if (!client.end()) return std::fprintf(stderr, "bench_upload: leave failed\n"), 1;
     const double t4 = board.sim().time();
     for (int i = 0; i < 100 && !started; ++i) board.sim().run_for(0.01);
