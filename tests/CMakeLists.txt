@@ -11,6 +11,7 @@ add_executable(unit_tests
   unit/test_psctl_design_cli.cpp
   unit/test_param_table.cpp
   unit/test_eeprom_layout.cpp
+  unit/test_identify.cpp
   unit/test_protocol_doc.cpp)
 target_link_libraries(unit_tests PRIVATE pscontrol psdesign GTest::gtest_main)
 target_include_directories(unit_tests PRIVATE support)
