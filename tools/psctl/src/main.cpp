@@ -1,21 +1,43 @@
-// psctl: the host CLI for pscontrol boards (real or simulated).
+// psctl: the host CLI for pscontrol boards (real or simulated). Exit status: 0 ok; 1 the device refused
+// (its reason printed), or a push read back differently; 2 bad input (usage, files); 3 no usable link
+// (missing port, no answer, not the pscontrol firmware); 130 interrupted (the board left in its mode).
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <exception>
 #include <iostream>
 
+#include "board_cmd.hpp"
 #include "design_cmd.hpp"
+#include "device.hpp"
+#include "tune_cmd.hpp"
 
 int main(int argc, char** argv) {
     CLI::App app{"psctl - design, tune and talk to a pscontrol board"};
     app.require_subcommand(1);
+    psctl::GlobalOptions g;
+    app.add_option("--port", g.port, "serial port of the board (/dev/ttyUSB0), or pssim's --pty path");
+    app.add_option("--timeout", g.timeout, "seconds to wait for a reply")->capture_default_str()->check(CLI::PositiveNumber);
     psctl::add_design_commands(app);
+    psctl::add_board_commands(app, g);
+    psctl::add_tune_commands(app);
+    // no SA_RESTART: a wait on the port returns, and the command cleans up (log off, mode restored)
+    struct sigaction sa {};
+    sa.sa_handler = [](int) { psctl::g_interrupted = 1; };
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         return app.exit(e);
+    } catch (const psctl::DeviceRefused& e) {
+        std::cerr << "psctl: the device refused: " << e.what() << "\n";
+        return 1;
+    } catch (const psctl::LinkError& e) {
+        std::cerr << "psctl: " << e.what() << "\n";
+        return psctl::g_interrupted ? 130 : 3;
     } catch (const std::exception& e) {
         std::cerr << "psctl: " << e.what() << "\n";
         return 2;
     }
-    return 0;
+    return psctl::g_interrupted ? 130 : psctl::g_exit_status;
 }

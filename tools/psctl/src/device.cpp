@@ -1,0 +1,119 @@
+#include "device.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+namespace psctl {
+
+bool parse_data_line(const std::string& line, DataLine& d) {
+    if (line.rfind("n:", 0) != 0) return false;
+    std::istringstream s(line);
+    std::string field;
+    int seen = 0;
+    while (std::getline(s, field, ',')) {
+        const auto colon = field.find(':');
+        if (colon == std::string::npos) return false;
+        const std::string k = field.substr(0, colon);
+        char* end = nullptr;
+        const double v = std::strtod(field.c_str() + colon + 1, &end);
+        if (end == field.c_str() + colon + 1 || *end) return false;
+        if (k == "n") d.n = long(v);
+        else if (k == "w") d.w_V = v / 1000;
+        else if (k == "y") d.y_V = v / 1000;
+        else if (k == "m") d.m_V = v / 1000;
+        else if (k == "e") d.e_V = v / 1000;
+        else if (k == "mode") d.mode = int(v);
+        else if (k == "sat") d.sat = int(v);
+        else continue;
+        ++seen;
+    }
+    return seen >= 4;
+}
+
+namespace {
+bool is_greeting(const std::string& l) {
+    return l.rfind("ok pscontrol ", 0) == 0 && l.size() > 6 && l.compare(l.size() - 6, 6, " ready") == 0;
+}
+std::string printable(const std::string& s) {
+    std::string out;
+    char b[5];
+    for (unsigned char c : s.substr(0, 24)) {
+        if (c >= 0x20 && c < 0x7F) out += char(c);
+        else std::snprintf(b, sizeof b, "\\x%02X", c), out += b;
+    }
+    return out;
+}
+}  // namespace
+
+Device::Device(const std::string& port, double timeout_s) : port_(port), timeout_s_(timeout_s) {
+    // A line may be half-typed on the device (a terminal before us): an empty line ends it, unanswered.
+    port_.write("\n");
+    firmware_ = command("version");
+    if (firmware_.rfind("pscontrol ", 0) != 0)
+        throw LinkError(port + ": answers something else ('ok " + firmware_ + "' to version): not the pscontrol firmware");
+}
+
+bool Device::pump(double timeout_s) {
+    const auto l = port_.read_line(timeout_s);
+    if (!l) return false;
+    DataLine d;
+    if (sink_ && parse_data_line(*l, d)) sink_(d);
+    return true;
+}
+
+std::string Device::reply_line(const std::string& what) {
+    std::string others;
+    for (;;) {
+        const auto l = port_.read_line(timeout_s_);
+        if (!l) {
+            const std::string stray = !others.empty() ? others : port_.stray();
+            if (stray.empty())
+                throw LinkError(port_.path() + ": no answer to '" + what + "' within " +
+                                std::to_string(int(timeout_s_)) + " s (is a pscontrol board connected, at 38400 baud?)");
+            throw LinkError(port_.path() + ": answers something else to '" + what + "': '" + printable(stray) +
+                            "' (not the pscontrol firmware; a board in its bootloader starts the application after 8 s)");
+        }
+        if (l->rfind("ok", 0) == 0 && (l->size() == 2 || (*l)[2] == ' ') && !is_greeting(*l)) return *l;
+        if (l->rfind("err", 0) == 0 && (l->size() == 3 || (*l)[3] == ' ')) return *l;
+        DataLine d;
+        if (parse_data_line(*l, d)) {
+            if (sink_) sink_(d);
+        } else if (!is_greeting(*l) && l->rfind("ev ", 0) != 0 && others.empty()) {
+            others = *l;
+        }
+    }
+}
+
+std::string Device::command(const std::string& line) {
+    port_.write(line + "\n");
+    const std::string r = reply_line(line);
+    if (r.rfind("err", 0) == 0) throw DeviceRefused("'" + line + "': " + (r.size() > 4 ? r.substr(4) : "refused"));
+    return r.size() > 3 ? r.substr(3) : "";
+}
+
+std::vector<std::string> Device::events() {
+    const std::string r = command("events");  // "events=N"
+    const auto eq = r.find('=');
+    const int n = eq == std::string::npos ? 0 : std::atoi(r.c_str() + eq + 1);
+    std::vector<std::string> out;
+    while (int(out.size()) < n) {
+        const auto l = port_.read_line(timeout_s_);
+        if (!l) throw LinkError(port_.path() + ": the event list stopped after " + std::to_string(out.size()) + " of " +
+                                std::to_string(n) + " lines");
+        if (l->rfind("ev ", 0) == 0) out.push_back(*l);
+    }
+    return out;
+}
+
+std::map<std::string, std::string> Device::parameters() {
+    std::map<std::string, std::string> out;
+    std::istringstream s(command("get"));
+    for (std::string kv; s >> kv;) {
+        const auto eq = kv.find('=');
+        if (eq != std::string::npos) out[kv.substr(0, eq)] = kv.substr(eq + 1);
+    }
+    return out;
+}
+
+}  // namespace psctl

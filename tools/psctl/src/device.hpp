@@ -1,0 +1,53 @@
+// The firmware's line protocol (docs/protocol.md) on a serial port: one command, one `ok`/`err` reply;
+// data lines that arrive meanwhile go to a sink instead of being mistaken for replies.
+#pragma once
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "serial_port.hpp"
+
+namespace psctl {
+
+// The device answered `err <reason>`: exit status 1 with the reason.
+class DeviceRefused : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct DataLine {  // "n:1234,w:3000,y:2998,m:3008,e:2,mode:1,sat:0", values in mV
+    long n = 0;
+    double w_V = 0, y_V = 0, m_V = 0, e_V = 0;
+    int mode = 0, sat = 0;
+};
+bool parse_data_line(const std::string& line, DataLine& d);
+
+class Device {
+public:
+    // Opens the port and checks that a pscontrol firmware answers (`version`); LinkError otherwise.
+    explicit Device(const std::string& port, double timeout_s = 2.0);
+
+    // Sends the command; returns the text after "ok " (DeviceRefused with the reason on err).
+    std::string command(const std::string& line);
+    // `events`: the reply's event lines.
+    std::vector<std::string> events();
+    // Every parameter as the firmware prints it (`get`): name -> text.
+    std::map<std::string, std::string> parameters();
+
+    // Where data lines go (also while waiting for a reply).
+    void on_data(std::function<void(const DataLine&)> sink) { sink_ = std::move(sink); }
+    // Waits up to timeout_s for lines, feeding data lines to the sink; false if none came.
+    bool pump(double timeout_s);
+    const std::string& port() const { return port_.path(); }
+    const std::string& firmware() const { return firmware_; }
+
+private:
+    std::string reply_line(const std::string& what);
+    SerialPort port_;
+    double timeout_s_;
+    std::function<void(const DataLine&)> sink_;
+    std::string firmware_;
+};
+
+}  // namespace psctl

@@ -1,0 +1,177 @@
+#include "tune_cmd.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "param_file.hpp"
+#include "pscontrol/controller.hpp"
+#include "pscontrol/eeprom_layout.hpp"
+#include "psdesign/identify.hpp"
+#include "psdesign/sampling_design.hpp"
+#include "psdesign/ziegler_nichols.hpp"
+
+namespace psctl {
+namespace {
+
+using nlohmann::ordered_json;
+
+// The t_s, u_V and y_V columns of a CSV with a header line (psctl step/log, or any tool's).
+psdesign::StepRecord read_step_csv(const std::string& path) {
+    std::ifstream f(path);
+    if (!f) throw std::invalid_argument(path + ": cannot read the CSV file");
+    std::string line;
+    if (!std::getline(f, line)) throw std::invalid_argument(path + ": empty");
+    std::map<std::string, int> col;
+    {
+        std::istringstream h(line);
+        int i = 0;
+        for (std::string c; std::getline(h, c, ',');) col[c] = i++;
+    }
+    for (const char* need : {"t_s", "u_V", "y_V"})
+        if (!col.count(need)) throw std::invalid_argument(path + ": no column " + need + " in the header");
+    psdesign::StepRecord r;
+    for (int n = 2; std::getline(f, line); ++n) {
+        if (line.empty()) continue;
+        std::vector<double> v;
+        std::istringstream s(line);
+        for (std::string c; std::getline(s, c, ',');) {
+            char* end = nullptr;
+            v.push_back(std::strtod(c.c_str(), &end));
+            if (end == c.c_str()) throw std::invalid_argument(path + ":" + std::to_string(n) + ": '" + c + "' is not a number");
+        }
+        if (int(v.size()) <= std::max({col["t_s"], col["u_V"], col["y_V"]}))
+            throw std::invalid_argument(path + ":" + std::to_string(n) + ": too few columns");
+        r.t.push_back(v[col["t_s"]]);
+        r.u.push_back(v[col["u_V"]]);
+        r.y.push_back(v[col["y_V"]]);
+    }
+    return r;
+}
+
+struct TuneOptions {
+    std::string csv, model = "first-order";
+    double tw = 0;  // 0: T
+    int adc_bits = 10;
+    bool json = false;
+};
+
+void run_tune(const TuneOptions& o) {
+    const auto rec = read_step_csv(o.csv);
+    const auto kind = o.model == "fopdt" ? psdesign::ModelKind::fopdt : psdesign::ModelKind::first_order;
+    const psdesign::StepFit f = psdesign::fit_step(rec, kind);
+    const double tw = o.tw > 0 ? o.tw : f.t;
+    // Chamraz's inverse dynamics: T_I = T cancels the plant's pole, K_R = T / (K T_w) leaves 1 / (T_w s + 1)
+    const double ti = f.t, kr = f.t / (f.k * tw);
+    const double tv_e = psdesign::tv_dynamics(tw), tv_b_min = psdesign::tv_empirical_min(f.t),
+                 tv_b_max = psdesign::tv_empirical_max(f.t), tv_a = psdesign::tv_shannon(f.t),
+                 tv_d = psdesign::tv_amplitude(f.t, o.adc_bits);
+    const bool zn = f.l > 0;
+    psdesign::PidTuning pi{}, pid{};
+    if (zn) pi = psdesign::zn_pi(f.k, f.l, f.t), pid = psdesign::zn_pid(f.k, f.l, f.t);
+    if (o.json) {
+        ordered_json j;
+        j["model"] = o.model;
+        j["fit"] = {{"k", f.k}, {"t_s", f.t}, {"l_s", f.l}, {"y0_V", f.y0}, {"t_step_s", f.t_step},
+                    {"u0_V", f.u0}, {"u1_V", f.u1}, {"fit_pct", f.fit_pct}, {"rms_residual_V", f.rms_residual},
+                    {"samples", f.samples}};
+        j["ps"] = {{"tw_s", tw}, {"kr", kr}, {"ti_s", ti}, {"tv_s", tv_e}};
+        j["sampling_rules"] = {{"a_shannon_s", tv_a}, {"b_min_s", tv_b_min}, {"b_max_s", tv_b_max},
+                               {"d_amplitude_s", tv_d}, {"e_dynamics_s", tv_e}};
+        if (zn) {
+            j["zn_pi"] = {{"kp", pi.kp}, {"ti_s", pi.ti}};
+            j["zn_pid"] = {{"kp", pid.kp}, {"ti_s", pid.ti}, {"td_s", pid.td}};
+        }
+        std::cout << j.dump(2) << "\n";
+        return;
+    }
+    std::printf("%s fit of %s (%d samples, step %.3f -> %.3f V at t = %.3f s)\n", o.model.c_str(), o.csv.c_str(),
+                f.samples, f.u0, f.u1, f.t_step);
+    std::printf("  K = %.4f   T = %.4f s   L = %.4f s   y0 = %.3f V\n", f.k, f.t, f.l, f.y0);
+    std::printf("  fit %.1f %% (100 = exact), rms residual %.2f mV\n\n", f.fit_pct, f.rms_residual * 1000);
+    std::printf("Chamraz & Balogh PS (inverse dynamics, T_w = %.4g s):\n", tw);
+    std::printf("  kr = %.3f   ti = %.3f   tv = %.3f      # T_I = T, K_R = T / (K T_w), T_v = 0.22 T_w (rule e)\n",
+                kr, ti, tv_e);
+    std::printf("  sample-time rules: (a) Shannon %.3g s, (b) %.3g .. %.3g s, (d) amplitude (%d bits) %.3g s, (e) <= %.3g s\n\n",
+                tv_a, tv_b_min, tv_b_max, o.adc_bits, tv_d, tv_e);
+    if (zn) {
+        std::printf("Ziegler-Nichols step response (Bengtsson Table 1):\n");
+        std::printf("  PI:  Kp = %.4g   Ti = %.4g s\n", pi.kp, pi.ti);
+        std::printf("  PID: Kp = %.4g   Ti = %.4g s   Td = %.4g s\n", pid.kp, pid.ti, pid.td);
+        std::printf("  integer coefficients: psctl design zn --gain %.6g --deadtime %.4g --timeconst %.4g --ts TS\n",
+                    f.k, f.l, f.t);
+    } else {
+        std::printf("Ziegler-Nichols needs a dead time: fit with --model fopdt.\n");
+    }
+}
+
+struct ImageOptions {
+    std::string params, out;
+};
+
+// Intel HEX, 16 data bytes a record, from address 0.
+std::string intel_hex(const std::vector<uint8_t>& bytes) {
+    std::string s;
+    char line[64];
+    for (size_t a = 0; a < bytes.size(); a += 16) {
+        const size_t n = std::min<size_t>(16, bytes.size() - a);
+        unsigned sum = unsigned(n) + unsigned(a >> 8) + unsigned(a & 0xFF);
+        std::snprintf(line, sizeof line, ":%02zX%04zX00", n, a);
+        s += line;
+        for (size_t i = 0; i < n; ++i) {
+            std::snprintf(line, sizeof line, "%02X", bytes[a + i]);
+            s += line;
+            sum += bytes[a + i];
+        }
+        std::snprintf(line, sizeof line, "%02X\n", (256 - sum % 256) % 256);
+        s += line;
+    }
+    return s + ":00000001FF\n";
+}
+
+void run_image(const ImageOptions& o) {
+    const auto entries = read_param_file(o.params);
+    pscontrol::ParamSet p;
+    pscontrol::default_params(p);
+    for (const auto& e : entries) p.set(e.id, e.raw);
+    // the firmware would refuse a set its fixed-point law cannot run, and boot with the defaults
+    pscontrol::Controller c;
+    const pscontrol::Status st = c.configure(pscontrol::param_algorithm(p), pscontrol::controller_params(p));
+    if (st != pscontrol::Status::ok)
+        throw std::invalid_argument(o.params + ": the firmware would refuse this set: " + pscontrol::status_text(st));
+    // slot A holds the record (seq 1), slot B is erased so that no older record there wins
+    std::vector<uint8_t> image(pscontrol::kEventRingAddress, 0xFF);
+    pscontrol::encode_record(p, 1, image.data() + pscontrol::kSlotAddress[0]);
+    std::ofstream f(o.out);
+    if (!f) throw std::invalid_argument(o.out + ": cannot write the image");
+    f << intel_hex(image);
+    std::cout << "EEPROM image " << o.out << ": " << entries.size() << " values from " << o.params
+              << " (the rest defaults), slot A seq 1, slot B erased; event log untouched\n"
+              << "  avrdude -c arduino -p m168 -P PORT -b 38400 -U eeprom:w:" << o.out << ":i\n";
+}
+
+}  // namespace
+
+void add_tune_commands(CLI::App& app) {
+    auto to = std::make_shared<TuneOptions>();
+    auto* tune = app.add_subcommand("tune", "identify K, T (L) from a step CSV and propose parameters");
+    tune->add_option("--csv", to->csv, "a step record with columns t_s, u_V, y_V (psctl step)")->required();
+    tune->add_option("--model", to->model, "first-order | fopdt")->capture_default_str()->check(CLI::IsMember({"first-order", "fopdt"}));
+    tune->add_option("--tw", to->tw, "desired closed-loop time constant T_w for the PS [s] (default: T)")->check(CLI::PositiveNumber);
+    tune->add_option("--adc-bits", to->adc_bits, "ADC resolution for rule (d)")->capture_default_str()->check(CLI::Range(1, 24));
+    tune->add_flag("--json", to->json, "one JSON object instead of the text");
+    tune->callback([to] { run_tune(*to); });
+
+    auto io = std::make_shared<ImageOptions>();
+    auto* img = app.add_subcommand("eeprom-image", "a parameter file as the firmware's EEPROM (Intel HEX)");
+    img->add_option("--params", io->params, "parameter file (psctl params pull)")->required();
+    img->add_option("--out", io->out, "Intel HEX file to write")->required();
+    img->callback([io] { run_image(*io); });
+}
+
+}  // namespace psctl
