@@ -12,8 +12,9 @@ add_executable(unit_tests
   unit/test_param_table.cpp
   unit/test_eeprom_layout.cpp
   unit/test_identify.cpp
+  unit/test_param_file.cpp
   unit/test_protocol_doc.cpp)
-target_link_libraries(unit_tests PRIVATE pscontrol psdesign GTest::gtest_main)
+target_link_libraries(unit_tests PRIVATE pscontrol psdesign psctl_core GTest::gtest_main)
 target_include_directories(unit_tests PRIVATE support)
 target_compile_definitions(unit_tests PRIVATE PSCTL_BIN="$<TARGET_FILE:psctl>" PSC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(unit_tests psctl)

@@ -31,3 +31,11 @@ target_link_libraries(bench_upload PRIVATE pssim)
 target_include_directories(bench_upload PRIVATE ../support)
 target_compile_definitions(bench_upload PRIVATE BOOT_HEX="${FW_OUTPUT_DIR}/psboot.hex" APP_HEX="${FW_OUTPUT_DIR}/pscontrol.hex")
 add_dependencies(bench_upload avr_app_images)
+
+# psctl against the simulated board over the pty (tests/sim/psctl_session.sh).
+foreach(_case params refusals tune-rc tune-fopdt image link)
+  add_test(NAME psctl_${_case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/psctl_session.sh ${_case} $<TARGET_FILE:psctl> $<TARGET_FILE:pssim_cli>
+            ${FW_OUTPUT_DIR}/pscontrol.hex ${FW_OUTPUT_DIR}/psboot.hex)
+  set_tests_properties(psctl_${_case} PROPERTIES TIMEOUT 200)
+endforeach()

@@ -1,3 +1,7 @@
-add_executable(psctl src/main.cpp src/design_cmd.cpp src/board_cmd.cpp src/capture.cpp src/device.cpp
-                     src/param_file.cpp src/serial_port.cpp src/tune_cmd.cpp)
-target_link_libraries(psctl PRIVATE psdesign pscontrol)
+# psctl's parts as a library (the unit tests use the parameter-file parser), and the CLI.
+add_library(psctl_core STATIC src/design_cmd.cpp src/board_cmd.cpp src/capture.cpp src/device.cpp
+                              src/param_file.cpp src/serial_port.cpp src/tune_cmd.cpp)
+target_include_directories(psctl_core PUBLIC src)
+target_link_libraries(psctl_core PUBLIC psdesign pscontrol)
+add_executable(psctl src/main.cpp)
+target_link_libraries(psctl PRIVATE psctl_core)

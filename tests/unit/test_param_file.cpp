@@ -1,0 +1,61 @@
+// psctl's parameter file: what pull writes, push reads back identically; every bad line is reported with
+// its line number, and nothing is returned when any line is bad.
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "param_file.hpp"
+
+using namespace psctl;
+using pscontrol::ParamId;
+
+namespace {
+std::string errors_of(const std::string& text) {
+    try {
+        parse_params(text, "f.txt");
+    } catch (const std::invalid_argument& e) {
+        return e.what();
+    }
+    return "";
+}
+}  // namespace
+
+TEST(ParamFile, WhatPullWritesParsesBackToTheSameValues) {
+    std::vector<std::pair<ParamId, std::string>> v;
+    for (uint8_t i = 0; i < pscontrol::kParamCount; ++i) {
+        const auto info = pscontrol::param_info(ParamId(i));
+        v.emplace_back(ParamId(i), param_text(ParamId(i), info.def));
+    }
+    v[2].second = "1.250";  // kr
+    const std::string text = format_param_file(v, "# header\n");
+    EXPECT_NE(text.find("tv = 0.110          # s: sampling period T_v"), std::string::npos) << text;
+    const auto back = parse_params(text, "f.txt");
+    ASSERT_EQ(back.size(), v.size());
+    for (size_t i = 0; i < v.size(); ++i) {
+        EXPECT_EQ(back[i].id, v[i].first);
+        EXPECT_EQ(back[i].text, v[i].second);
+        EXPECT_EQ(back[i].line, int(i) + 2);
+    }
+    EXPECT_EQ(back[2].raw, 1250);
+}
+
+TEST(ParamFile, AcceptsFreeSpacingCommentsAndShortDecimals) {
+    const auto e = parse_params("  # comment\n\nkr=1.5\n  tv   =   0.05   # s\nalgo = euler-pi\n", "f");
+    ASSERT_EQ(e.size(), 3u);
+    EXPECT_EQ(e[0].text, "1.500");
+    EXPECT_EQ(e[1].raw, 50);
+    EXPECT_EQ(e[1].line, 4);
+    EXPECT_EQ(e[2].text, "euler-pi");
+}
+
+TEST(ParamFile, NamesEveryBadLine) {
+    const std::string err = errors_of("kr = 1\nkp = 2\nti = fast\nkr = 2\ntv = 20\nalgo = pid\njust words\ntd = 1 2\n");
+    EXPECT_NE(err.find("f.txt:2: unknown parameter 'kp'"), std::string::npos) << err;
+    EXPECT_NE(err.find("f.txt:3: ti = fast: bad number"), std::string::npos) << err;
+    EXPECT_NE(err.find("f.txt:4: kr is given twice (first on line 1)"), std::string::npos) << err;
+    EXPECT_NE(err.find("f.txt:5: tv = 20: out of range (0.001 .. 10.000)"), std::string::npos) << err;
+    EXPECT_NE(err.find("f.txt:6: algo = pid: unknown choice"), std::string::npos) << err;
+    EXPECT_NE(err.find("f.txt:7: expected 'name = value'"), std::string::npos) << err;
+    EXPECT_NE(err.find("f.txt:8: td: expected one value"), std::string::npos) << err;
+    EXPECT_EQ(errors_of("kr = 1\n"), "");
+}
