@@ -9,6 +9,7 @@
 #include "board_cmd.hpp"
 #include "design_cmd.hpp"
 #include "device.hpp"
+#include "eeprom_image_cmd.hpp"
 #include "tune_cmd.hpp"
 
 int main(int argc, char** argv) {
@@ -19,7 +20,8 @@ int main(int argc, char** argv) {
     app.add_option("--timeout", g.timeout, "seconds to wait for a reply")->capture_default_str()->check(CLI::PositiveNumber);
     psctl::add_design_commands(app);
     psctl::add_board_commands(app, g);
-    psctl::add_tune_commands(app);
+    psctl::add_tune_command(app);
+    psctl::add_eeprom_image_command(app);
     // no SA_RESTART: a wait on the port returns, and the command cleans up (log off, mode restored)
     struct sigaction sa {};
     sa.sa_handler = [](int) { psctl::g_interrupted = 1; };

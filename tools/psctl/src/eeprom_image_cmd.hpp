@@ -1,0 +1,8 @@
+// `psctl eeprom-image`: a parameter file as an Intel HEX image of the firmware's EEPROM, in the layout
+// the firmware itself uses (lib/pscontrol/include/pscontrol/eeprom_layout.hpp).
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace psctl {
+void add_eeprom_image_command(CLI::App& app);
+}
