@@ -286,7 +286,15 @@ reply_value:
     sbrc r19, UPLOADING
     rjmp 2f
     ori r19, _BV(UPLOADING)    /* the first page of an upload: the old application is no longer whole */
-    ldi r20, lo8(BOOT_RECORD_IN_PROGRESS)
+    ldi r30, lo8(BOOT_RECORD_ADDR) /* ... unless an earlier upload already said so: the record page is */
+    ldi r31, hi8(BOOT_RECORD_ADDR) /* only ever rewritten while the application area is whole, since a */
+    lpm r20, Z+                    /* power cut inside that rewrite leaves it erased (first-word rule) */
+    lpm r21, Z
+    cpi r20, lo8(BOOT_RECORD_IN_PROGRESS)
+    brne 3f
+    cpi r21, hi8(BOOT_RECORD_IN_PROGRESS)
+    breq 2f
+3:  ldi r20, lo8(BOOT_RECORD_IN_PROGRESS)
     ldi r21, hi8(BOOT_RECORD_IN_PROGRESS)
     rcall write_record
 2:  movw r30, r28

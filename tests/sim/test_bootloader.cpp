@@ -283,3 +283,36 @@ TEST(Bootloader, EepromSessionFromTheRunningApplicationRestartsItAtOnce) {
     ASSERT_TRUE(b.client.end());
     EXPECT_TRUE(b.app_starts_within(0.1));  // not after the 8 s listening
 }
+
+TEST(Bootloader, PowerCutAtTheFirstPageOfASecondUploadNeverStartsAPartialApplication) {
+    // The first upload breaks off (the record says "in progress", half the application is new). The
+    // second one is cut at its first page write, whichever page psboot writes first. If that were the
+    // record page (erased, not yet written), the first-word rule would start the half-written
+    // application: psboot must not rewrite a record that already says "in progress".
+    ProductBoard b(APP_HEX);
+    const auto image = stk::read_hex(APP_HEX);
+    std::vector<uint8_t> other(image);
+    for (auto& v : other) v ^= 0x5A;  // a different "application", so that half of each is a mix
+    ASSERT_TRUE(b.client.begin());
+    for (uint32_t a = 0; a < 30 * kPage; a += kPage) ASSERT_TRUE(b.client.program_page('F', a, other.data() + a, kPage));
+    b.board.power_cycle();
+    ASSERT_FALSE(b.app_starts_within(2.0));
+    uint8_t previous = 0;
+    bool cut = false;
+    b.board.sim().set_instruction_hook([&](uint32_t, uint64_t) {
+        const uint8_t spmcsr = b.board.sim().avr()->data[0x57];
+        if (!cut && spmcsr == 0x05 && previous != 0x05) {  // PGWRT|SPMEN written, the spm not yet run
+            cut = true;
+            b.client.stop();
+        }
+        previous = spmcsr;
+    });
+    ASSERT_TRUE(b.client.begin());
+    b.client.program_page('F', 0, image.data(), kPage);
+    ASSERT_TRUE(cut);
+    b.board.sim().set_instruction_hook(nullptr);
+    b.client.resume();
+    b.board.power_cycle();
+    EXPECT_FALSE(b.app_starts_within(3.0));
+    EXPECT_TRUE(b.resident());
+}
