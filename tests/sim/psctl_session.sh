@@ -117,6 +117,8 @@ image)
 link)
     rc=0; "$psctl" --port "$work/none" status 2>"$work/err.txt" || rc=$?
     [ "$rc" -eq 3 ] && grep -q "cannot open the port: No such file or directory" "$work/err.txt" || fail "missing port: $rc $(cat "$work/err.txt")"
+    rc=0; "$psctl" status --port "$work/none" 2>"$work/err.txt" || rc=$?  # the port after the command works too
+    [ "$rc" -eq 3 ] || fail "--port after the command: $rc $(cat "$work/err.txt")"
     # nobody on the other end: a pty whose simulator does not answer (the bootloader alone, no app)
     start_sim --firmware none --bootloader "$boot"
     rc=0; ps --timeout 1 status 2>"$work/err.txt" || rc=$?

@@ -15,6 +15,7 @@
 int main(int argc, char** argv) {
     CLI::App app{"psctl - design, tune and talk to a pscontrol board"};
     app.require_subcommand(1);
+    app.fallthrough();  // `psctl status --port P` as well as `psctl --port P status`
     psctl::GlobalOptions g;
     app.add_option("--port", g.port, "serial port of the board (/dev/ttyUSB0), or pssim's --pty path");
     app.add_option("--timeout", g.timeout, "seconds to wait for a reply")->capture_default_str()->check(CLI::PositiveNumber);
