@@ -24,6 +24,10 @@ foreach(_case fresh running interrupted bootsection)
             ${FW_OUTPUT_DIR}/psboot.hex ${FW_OUTPUT_DIR}/pscontrol.hex)
   set_tests_properties(avrdude_upload_${_case} PROPERTIES TIMEOUT 150)
 endforeach()
+add_test(NAME avrdude_upload_atmega88
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/avrdude_upload.sh atmega88 $<TARGET_FILE:pssim_cli>
+          ${FW_OUTPUT_DIR}/psboot-atmega88.hex ${FW_OUTPUT_DIR}/harness_probe.hex)
+set_tests_properties(avrdude_upload_atmega88 PROPERTIES TIMEOUT 150)
 
 # Upload time in simulated seconds (./run bench).
 add_executable(bench_upload bench_upload.cpp)

@@ -6,6 +6,7 @@
 #   running     the application runs: upload without a reset (its STK500 sync detector)
 #   interrupted avrdude killed mid-upload: the bootloader stays, a second upload succeeds and starts
 #   bootsection a HEX with bytes in the boot section: refused, the bootloader intact afterwards
+#   atmega88    -p m88 with psboot-atmega88 (BOOT_HEX and APP_HEX for that device)
 set -euo pipefail
 case_=$1 pssim=$2 boot=$3 app=$4
 work=$(mktemp -d)
@@ -102,6 +103,16 @@ bootsection)
     avr-objcopy -I ihex -O binary "$boot" "$work/boot.bin"
     cmp -n "$(stat -c %s "$work/boot.bin")" "$work/boot.bin" <(tail -c +$(( 0x3C00 + 1 )) "$work/after.bin") ||
         { echo "FAIL: the boot section differs from $boot"; exit 1; }
+    ;;
+atmega88)
+    # the MiniMEXLE's original part: psboot-atmega88 (BOOT_HEX here) and the harness's probe image
+    rm -f "$link"
+    "$pssim" --mcu atmega88 --firmware none --bootloader "$boot" --pty "$link" --duration 120 -v >"$work/sim.log" 2>&1 &
+    sim_pid=$!
+    for _ in $(seq 100); do [ -e "$link" ] && break; sleep 0.1; done
+    timeout 60 avrdude -c arduino -p m88 -P "$link" -b 38400 -U flash:w:"$app":i 2>&1 | tee "$work/avrdude.log" | tail -3
+    grep -q "device signature = 0x1e930a" "$work/avrdude.log" || { echo "FAIL: signature"; exit 1; }
+    grep -q "bytes of flash verified" "$work/avrdude.log" || { echo "FAIL: not verified"; exit 1; }
     ;;
 *) echo "unknown case $case_"; exit 2 ;;
 esac

@@ -133,7 +133,16 @@ link)
     rc=0; wait "$step_pid" || rc=$?
     [ "$rc" -eq 130 ] || { cat "$work/step.out"; fail "Ctrl-C: exit status $rc"; }
     ps status | grep -q "mode=auto" || fail "the mode was not restored after Ctrl-C"
-    ps get m >/dev/null
+    # Ctrl-C in the middle of a log: the capture so far is written, and the board stops logging
+    "$psctl" --port "$link" log --duration 60 --csv "$work/l.csv" >"$work/log.out" 2>&1 &
+    log_pid=$!
+    sleep 3
+    kill -INT "$log_pid"
+    rc=0; wait "$log_pid" || rc=$?
+    [ "$rc" -eq 130 ] || { cat "$work/log.out"; fail "Ctrl-C during log: exit status $rc"; }
+    [ "$(wc -l <"$work/l.csv")" -ge 10 ] || fail "the capture before Ctrl-C was not written"
+    quiet=$( (sleep 1) | timeout 5 socat - "$link",raw,echo=0 | grep -c "^n:" || true)
+    [ "$quiet" -eq 0 ] || fail "the board still sends data lines after Ctrl-C ($quiet in 1 s)"
     ;;
 *) echo "unknown case $case_"; exit 2 ;;
 esac

@@ -31,6 +31,7 @@ struct Recorder {
     void until(double t_end, double timeout, const char* what, double progress_total) {
         auto last = std::chrono::steady_clock::now();
         const bool tty = isatty(2);
+        double next_report = t() + 10;
         while (t() < t_end && !g_interrupted) {
             if (!d.pump(0.25)) {
                 if (std::chrono::steady_clock::now() - last > std::chrono::duration<double>(timeout))
@@ -38,8 +39,13 @@ struct Recorder {
                 continue;
             }
             last = std::chrono::steady_clock::now();
-            if (tty && rows.size() % 10 == 0)
+            // progress: in place on a terminal; a line every 10 s of capture otherwise (logs, CI)
+            if (tty && rows.size() % 10 == 0) {
                 std::fprintf(stderr, "\r%s: %6.1f of %.1f s, %zu lines", what, t(), progress_total, rows.size());
+            } else if (!tty && progress_total >= 20 && t() >= next_report) {
+                std::fprintf(stderr, "%s: %.0f of %.0f s, %zu lines\n", what, t(), progress_total, rows.size());
+                next_report += 10;
+            }
         }
         if (tty) std::fprintf(stderr, "\n");
     }
