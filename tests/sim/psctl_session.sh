@@ -119,10 +119,17 @@ link)
     [ "$rc" -eq 3 ] && grep -q "cannot open the port: No such file or directory" "$work/err.txt" || fail "missing port: $rc $(cat "$work/err.txt")"
     rc=0; "$psctl" status --port "$work/none" 2>"$work/err.txt" || rc=$?  # the port after the command works too
     [ "$rc" -eq 3 ] || fail "--port after the command: $rc $(cat "$work/err.txt")"
-    # nobody on the other end: a pty whose simulator does not answer (the bootloader alone, no app)
+    # a silent device: a pty whose other end reads and never writes
+    socat PTY,link="$work/silent",raw,echo=0 EXEC:"sleep 20" &
+    silent_pid=$!
+    for _ in $(seq 50); do [ -e "$work/silent" ] && break; sleep 0.1; done
+    rc=0; "$psctl" --port "$work/silent" --timeout 1 status 2>"$work/err.txt" || rc=$?
+    kill "$silent_pid" 2>/dev/null || true
+    [ "$rc" -eq 3 ] && grep -q "no answer to 'version' within 1 s" "$work/err.txt" || fail "silent: $rc $(cat "$work/err.txt")"
+    # something else on the other end: the bootloader alone answers text with STK500 bytes
     start_sim --firmware none --bootloader "$boot"
     rc=0; ps --timeout 1 status 2>"$work/err.txt" || rc=$?
-    [ "$rc" -eq 3 ] && grep -q "answers something else\|no answer" "$work/err.txt" || fail "bootloader: $rc $(cat "$work/err.txt")"
+    [ "$rc" -eq 3 ] && grep -q "answers something else" "$work/err.txt" || fail "bootloader: $rc $(cat "$work/err.txt")"
     stop_sim
     # Ctrl-C in the middle of a step: the step ends, the board is back in auto
     start_sim --firmware "$app"
