@@ -9,6 +9,7 @@ add_executable(unit_tests
   unit/test_anti_windup_bumpless.cpp
   unit/test_closed_loop_reference.cpp
   unit/test_psctl_design_cli.cpp
+  unit/test_psctl_offline_cli.cpp
   unit/test_param_table.cpp
   unit/test_eeprom_layout.cpp
   unit/test_identify.cpp
