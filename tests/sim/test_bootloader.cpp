@@ -149,6 +149,32 @@ struct ProductBoard {
         return std::vector<uint8_t>(f + from, f + from + n);
     }
     bool resident() { return client.in_sync_ok({0x30, 0x20}); }
+    bool upload(const std::vector<uint8_t>& image) {
+        return client.begin() && client.write_flash(image, kPage) && client.end();
+    }
+    // Stops the client between a page's erase and its write: right after `out SPMCSR` with PGWRT|SPMEN,
+    // before the `spm` (simavr completes SPM at once, so this is the inside of the write). page < 0:
+    // the first page write, whichever page.
+    void stop_inside_page_write(int32_t page) {
+        cut = false;
+        board.sim().set_instruction_hook([this, page](uint32_t, uint64_t) {
+            const avr_t* avr = board.sim().avr();
+            const uint8_t spmcsr = avr->data[0x57];
+            const uint16_t z = uint16_t(avr->data[30] | avr->data[31] << 8);
+            if (!cut && spmcsr == 0x05 && previous_spmcsr != 0x05 && (page < 0 || z == page)) {
+                cut = true;
+                client.stop();
+            }
+            previous_spmcsr = spmcsr;
+        });
+    }
+    void cut_power() {
+        board.sim().set_instruction_hook(nullptr);
+        client.resume();
+        board.power_cycle();
+    }
+    bool cut = false;
+    uint8_t previous_spmcsr = 0;
 };
 
 }  // namespace
@@ -212,9 +238,7 @@ TEST(Bootloader, LineDroppedMidUploadLeavesTheBootloaderResident) {
     EXPECT_FALSE(b.app_starts_within(3.0));
     EXPECT_TRUE(b.resident());
     // a new upload succeeds and starts
-    ASSERT_TRUE(b.client.begin());
-    ASSERT_TRUE(b.client.write_flash(image, kPage));
-    ASSERT_TRUE(b.client.end());
+    ASSERT_TRUE(b.upload(image));
     EXPECT_TRUE(b.app_starts_within(0.2));
 }
 
@@ -222,32 +246,15 @@ TEST(Bootloader, PowerCutInsideAPageWriteNeverStartsAPartialApplication) {
     ProductBoard b(APP_HEX);
     const auto image = stk::read_hex(APP_HEX);
     const uint32_t cut_page = 7 * kPage;
-    // cut the power between the page's erase and its write: right after `out SPMCSR` with PGWRT|SPMEN,
-    // before the `spm` (simavr completes SPM instantly, so this is the inside of the write)
-    uint8_t previous = 0;
-    bool cut = false;
-    b.board.sim().set_instruction_hook([&](uint32_t, uint64_t) {
-        const avr_t* avr = b.board.sim().avr();
-        const uint8_t spmcsr = avr->data[0x57];
-        const uint16_t z = uint16_t(avr->data[30] | avr->data[31] << 8);
-        if (!cut && spmcsr == 0x05 && previous != 0x05 && z == cut_page) {
-            cut = true;
-            b.client.stop();
-        }
-        previous = spmcsr;
-    });
+    b.stop_inside_page_write(int32_t(cut_page));
     ASSERT_TRUE(b.client.begin());
     b.client.write_flash(image, kPage);
-    ASSERT_TRUE(cut);
+    ASSERT_TRUE(b.cut);
     EXPECT_EQ(b.flash(cut_page, kPage), std::vector<uint8_t>(kPage, 0xFF));  // erased, not yet written
-    b.board.sim().set_instruction_hook(nullptr);
-    b.client.resume();
-    b.board.power_cycle();
+    b.cut_power();
     EXPECT_FALSE(b.app_starts_within(3.0));
     EXPECT_TRUE(b.resident());
-    ASSERT_TRUE(b.client.begin());
-    ASSERT_TRUE(b.client.write_flash(image, kPage));
-    ASSERT_TRUE(b.client.end());
+    ASSERT_TRUE(b.upload(image));
     EXPECT_TRUE(b.app_starts_within(0.2));
     EXPECT_EQ(b.flash(0, uint32_t(image.size())), image);
 }
@@ -255,9 +262,7 @@ TEST(Bootloader, PowerCutInsideAPageWriteNeverStartsAPartialApplication) {
 TEST(Bootloader, AFlippedBitInTheApplicationKeepsTheBootloaderResident) {
     ProductBoard b("");
     const auto image = stk::read_hex(APP_HEX);
-    ASSERT_TRUE(b.client.begin());
-    ASSERT_TRUE(b.client.write_flash(image, kPage));
-    ASSERT_TRUE(b.client.end());
+    ASSERT_TRUE(b.upload(image));
     ASSERT_TRUE(b.app_starts_within(0.2));
     // the same flash after a power cycle starts (after the 1 s listening) ...
     b.board.power_cycle();
@@ -297,22 +302,11 @@ TEST(Bootloader, PowerCutAtTheFirstPageOfASecondUploadNeverStartsAPartialApplica
     for (uint32_t a = 0; a < 30 * kPage; a += kPage) ASSERT_TRUE(b.client.program_page('F', a, other.data() + a, kPage));
     b.board.power_cycle();
     ASSERT_FALSE(b.app_starts_within(2.0));
-    uint8_t previous = 0;
-    bool cut = false;
-    b.board.sim().set_instruction_hook([&](uint32_t, uint64_t) {
-        const uint8_t spmcsr = b.board.sim().avr()->data[0x57];
-        if (!cut && spmcsr == 0x05 && previous != 0x05) {  // PGWRT|SPMEN written, the spm not yet run
-            cut = true;
-            b.client.stop();
-        }
-        previous = spmcsr;
-    });
+    b.stop_inside_page_write(-1);
     ASSERT_TRUE(b.client.begin());
     b.client.program_page('F', 0, image.data(), kPage);
-    ASSERT_TRUE(cut);
-    b.board.sim().set_instruction_hook(nullptr);
-    b.client.resume();
-    b.board.power_cycle();
+    ASSERT_TRUE(b.cut);
+    b.cut_power();
     EXPECT_FALSE(b.app_starts_within(3.0));
     EXPECT_TRUE(b.resident());
 }
