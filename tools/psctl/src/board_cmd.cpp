@@ -20,7 +20,7 @@ std::string text_param(Device& d, const char* name) {
     const std::string r = d.command(std::string("get ") + name);  // "tv=0.110"
     return r.substr(r.find('=') + 1);
 }
-double seconds_param(Device& d, const char* name) { return std::stod(text_param(d, name)); }
+double number_param(Device& d, const char* name) { return std::stod(text_param(d, name)); }
 
 namespace {
 

@@ -25,7 +25,7 @@ void add_board_commands(CLI::App& app, GlobalOptions& g);
 // for the command files
 std::unique_ptr<Device> connect(const GlobalOptions& g);  // --port required; checks the firmware answers
 std::string text_param(Device& d, const char* name);      // "0.110" for `get tv`
-double seconds_param(Device& d, const char* name);
+double number_param(Device& d, const char* name);       // 0.11 for `get tv`
 void params_pull(const GlobalOptions& g, const std::string& file);
 void params_push(const GlobalOptions& g, const std::string& file, bool save);
 void log_cmd(const GlobalOptions& g, double duration, const std::string& csv, const std::string& plot, int every);

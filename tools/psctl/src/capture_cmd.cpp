@@ -55,7 +55,7 @@ struct Recorder {
 
 void log_cmd(const GlobalOptions& g, double duration, const std::string& csv, const std::string& plot, int every) {
     auto d = connect(g);
-    Recorder rec(*d, seconds_param(*d, "tv") * every, seconds_param(*d, "eps"));
+    Recorder rec(*d, number_param(*d, "tv") * every, number_param(*d, "eps"));
     d->on_data([&rec](const DataLine& l) { rec.take(l); });
     d->command(every == 1 ? "log on" : "log every " + std::to_string(every));
     try {
@@ -74,7 +74,7 @@ void log_cmd(const GlobalOptions& g, double duration, const std::string& csv, co
 
 void step_cmd(const GlobalOptions& g, const StepOptions& o) {
     auto d = connect(g);
-    const double tv = seconds_param(*d, "tv"), eps = seconds_param(*d, "eps");
+    const double tv = number_param(*d, "tv"), eps = number_param(*d, "eps");
     const std::string old_mode = text_param(*d, "mode"), old_m = text_param(*d, "m");
     Recorder rec(*d, tv, eps);
     rec.recording = false;
