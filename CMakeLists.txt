@@ -9,7 +9,21 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
-add_compile_options(-Wall -Wextra -Werror)
+# Warnings are errors in CI and in the developers' presets (CMakePresets.json); a user's plain
+# `cmake` build only warns, so a newer compiler's new warning never stops it. The AVR side follows.
+option(PSC_WERROR "Treat compiler warnings as errors (host and AVR)" OFF)
+add_compile_options(-Wall -Wextra)
+if(PSC_WERROR)
+  add_compile_options(-Werror)
+endif()
+# ASan + UBSan on the host code, the harness and the tests (cmake --preset asan, ./run test-asan).
+# libsimavr itself is Debian's uninstrumented build; its own never-freed allocations are suppressed
+# in tests/sanitizer/lsan.supp.
+option(PSC_SANITIZE "Build the host side with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(PSC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(PSC_ROOT ${CMAKE_SOURCE_DIR})
 set(FW_OUTPUT_DIR ${CMAKE_BINARY_DIR}/fw)
@@ -23,6 +37,7 @@ ExternalProject_Add(avr_images
   CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${CMAKE_SOURCE_DIR}/cmake/avr-gcc.cmake
              -DFW_OUTPUT_DIR=${FW_OUTPUT_DIR}
              -DCMAKE_BUILD_TYPE=MinSizeRel
+             -DPSC_WERROR=${PSC_WERROR}
   BUILD_ALWAYS ON
   INSTALL_COMMAND "")
 # The product images on the ATmega168 (docs/firmware.md, "Target device"): build/fw/pscontrol.elf/.hex,
@@ -35,6 +50,7 @@ ExternalProject_Add(avr_app_images
              -DFW_OUTPUT_DIR=${FW_OUTPUT_DIR}
              -DCMAKE_BUILD_TYPE=MinSizeRel
              -DAVR_MCU=${PSC_APP_MCU}
+             -DPSC_WERROR=${PSC_WERROR}
   BUILD_ALWAYS ON
   INSTALL_COMMAND "")
 

@@ -7,6 +7,10 @@ if(NOT FW_OUTPUT_DIR)
   set(FW_OUTPUT_DIR ${CMAKE_BINARY_DIR}/fw)
 endif()
 include(${PSC_ROOT}/cmake/avr-image.cmake)
+option(PSC_WERROR "Treat compiler warnings as errors" OFF)
+if(PSC_WERROR)
+  add_compile_options(-Werror)
+endif()
 
 add_subdirectory(${PSC_ROOT}/lib/pscontrol ${CMAKE_BINARY_DIR}/pscontrol)
 

@@ -18,9 +18,10 @@ set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)
 set(AVR_MCU atmega88 CACHE STRING "AVR device")
 set(AVR_F_CPU 8000000UL CACHE STRING "CPU clock in Hz (MiniMEXLE internal RC)")
 
-# C++14, -Os, no exceptions / RTTI / heap / libstdc++ (avr-gcc ships none), every warning an error.
+# C++14, -Os, no exceptions / RTTI / heap / libstdc++ (avr-gcc ships none). -Werror comes from
+# PSC_WERROR (avr/CMakeLists.txt), on in CI and the developers' presets.
 # -flto and -mcall-prologues: the whole image must fit 6 KB next to the bootloader
-set(_avr_common "-mmcu=${AVR_MCU} -DF_CPU=${AVR_F_CPU} -Os -Wall -Wextra -Werror -ffunction-sections -fdata-sections -flto -mcall-prologues")
+set(_avr_common "-mmcu=${AVR_MCU} -DF_CPU=${AVR_F_CPU} -Os -Wall -Wextra -ffunction-sections -fdata-sections -flto -mcall-prologues")
 set(CMAKE_C_FLAGS_INIT "${_avr_common} -std=gnu11")
 set(CMAKE_CXX_FLAGS_INIT "${_avr_common} -std=gnu++14 -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit")
 set(CMAKE_ASM_FLAGS_INIT "-mmcu=${AVR_MCU} -x assembler-with-cpp")

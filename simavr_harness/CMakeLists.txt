@@ -1,7 +1,13 @@
 # pssim: the simavr harness library (parts over libsimavr 1.6) and the pssim CLI.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(SIMAVR REQUIRED IMPORTED_TARGET simavr)
-pkg_check_modules(SIMAVRPARTS REQUIRED IMPORTED_TARGET simavrparts)
+# simavrparts.pc requires gl.pc (Requires.private: simavr gl), so libgl-dev is a build dependency even
+# though the harness draws nothing with OpenGL. Say which Debian package is missing, not just "not found".
+pkg_check_modules(SIMAVR IMPORTED_TARGET simavr)
+pkg_check_modules(SIMAVRPARTS IMPORTED_TARGET simavrparts)
+if(NOT SIMAVR_FOUND OR NOT SIMAVRPARTS_FOUND)
+  message(FATAL_ERROR "pkg-config cannot resolve simavr/simavrparts (see the 'Package ... not found' line "
+          "above). On Debian 12 install: libsimavr-dev libsimavrparts1 libgl-dev pkg-config (./run does).")
+endif()
 find_package(Threads REQUIRED)
 add_library(pssim STATIC
   src/adc_feed.cpp

@@ -296,8 +296,11 @@ TEST(Bootloader, PowerCutAtTheFirstPageOfASecondUploadNeverStartsAPartialApplica
     // application: psboot must not rewrite a record that already says "in progress".
     ProductBoard b(APP_HEX);
     const auto image = stk::read_hex(APP_HEX);
-    std::vector<uint8_t> other(image);
-    for (auto& v : other) v ^= 0x5A;  // a different "application", so that half of each is a mix
+    // a different "application", so that half of each is a mix (built element by element: GCC 12 at -O3
+    // reports a copy-then-modify of the vector as -Wfree-nonheap-object, a known false positive)
+    std::vector<uint8_t> other;
+    other.reserve(image.size());
+    for (const uint8_t v : image) other.push_back(static_cast<uint8_t>(v ^ 0x5A));
     ASSERT_TRUE(b.client.begin());
     for (uint32_t a = 0; a < 30 * kPage; a += kPage) ASSERT_TRUE(b.client.program_page('F', a, other.data() + a, kPage));
     b.board.power_cycle();
