@@ -136,12 +136,13 @@ TEST(Harness, AdcSamplesThePlantAtTheHoldInstant) {
 TEST(Harness, UartRoundTripAndLinePacing) {
     Probe p;
     std::vector<uint64_t> injected;
+    std::pair<Probe*, std::vector<uint64_t>*> context(&p, &injected);  // outlives the simulator's use
     avr_irq_register_notify(avr_io_getirq(p.board.sim().avr(), AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT),
                             [](avr_irq_t*, uint32_t, void* param) {
                                 auto* self = static_cast<std::pair<Probe*, std::vector<uint64_t>*>*>(param);
                                 self->second->push_back(self->first->board.sim().cycles());
                             },
-                            new std::pair<Probe*, std::vector<uint64_t>*>(&p, &injected));
+                            &context);
     EXPECT_EQ(p.ask("echo hello simavr"), "ok HELLO SIMAVR");
     ASSERT_EQ(injected.size(), std::string("echo hello simavr\n").size());
     const uint64_t frame = 10 * 8 * (25 + 1);  // 10 bits at U2X, UBRR = 25 (38462 baud): 2080 cycles
