@@ -2,12 +2,13 @@
 // helpers, and the registration of every board subcommand.
 #include "board_cmd.hpp"
 
+#include "cli_checks.hpp"
+
 #include <iostream>
 #include <memory>
 
 namespace psctl {
 
-volatile std::sig_atomic_t g_interrupted = 0;
 int g_exit_status = 0;
 
 std::unique_ptr<Device> connect(const GlobalOptions& g) {
@@ -77,20 +78,20 @@ void add_board_commands(CLI::App& app, GlobalOptions& g) {
     struct LogOpts { double duration = 0; std::string csv, plot; int every = 1; };
     auto lo = std::make_shared<LogOpts>();
     auto* log = app.add_subcommand("log", "capture data lines to CSV (and a PNG)");
-    log->add_option("--duration", lo->duration, "seconds of samples (the board's time: n * T_v)")->required()->check(CLI::PositiveNumber);
+    log->add_option("--duration", lo->duration, "seconds of samples (the board's time: n * T_v)")->required()->check(positive());
     log->add_option("--csv", lo->csv, "CSV file: t_s,n,w_V,y_V,m_V,u_V,e_V,mode,sat")->required();
     log->add_option("--plot", lo->plot, "PNG of w, y and u (gnuplot)");
-    log->add_option("--every", lo->every, "one line every N samples")->capture_default_str()->check(CLI::Range(1, 10000));
+    log->add_option("--every", lo->every, "one line every N samples")->capture_default_str()->check(between(1, 10000));
     log->callback([&g, lo] { log_cmd(g, lo->duration, lo->csv, lo->plot, lo->every); });
 
     auto so = std::make_shared<StepOptions>();
     auto* step = app.add_subcommand("step", "open-loop step in manual mode (identification), mode restored");
-    step->add_option("--from", so->from, "output before the step [V]")->required()->check(CLI::Range(0.0, 5.0));
-    step->add_option("--to", so->to, "output after the step [V]")->required()->check(CLI::Range(0.0, 5.0));
-    step->add_option("--duration", so->duration, "seconds recorded after the step")->required()->check(CLI::PositiveNumber);
+    step->add_option("--from", so->from, "output before the step [V]")->required()->check(between(0.0, 5.0));
+    step->add_option("--to", so->to, "output after the step [V]")->required()->check(between(0.0, 5.0));
+    step->add_option("--duration", so->duration, "seconds recorded after the step")->required()->check(positive());
     step->add_option("--csv", so->csv, "CSV file (as log; u_V is the step)")->required();
-    step->add_option("--settle", so->settle, "seconds at --from before recording")->capture_default_str()->check(CLI::NonNegativeNumber);
-    step->add_option("--pre", so->pre, "seconds recorded before the step [max(5 T_v, 10 % of --duration)]")->check(CLI::NonNegativeNumber);
+    step->add_option("--settle", so->settle, "seconds at --from before recording")->capture_default_str()->check(non_negative());
+    step->add_option("--pre", so->pre, "seconds recorded before the step [max(5 T_v, 10 % of --duration)]")->check(non_negative());
     step->add_option("--plot", so->plot, "PNG of the record");
     step->callback([&g, so] { step_cmd(g, *so); });
 

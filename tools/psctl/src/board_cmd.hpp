@@ -5,8 +5,11 @@
 #include <csignal>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "device.hpp"
+#include "interrupt.hpp"
+#include "param_file.hpp"
 
 namespace psctl {
 
@@ -15,8 +18,6 @@ struct GlobalOptions {
     double timeout = 2.0;  // --timeout: seconds to wait for a reply
 };
 
-// Set by SIGINT/SIGTERM; long commands leave the board in a defined mode and exit 130.
-extern volatile std::sig_atomic_t g_interrupted;
 // The exit status a command asks for (0 unless set).
 extern int g_exit_status;
 
@@ -28,6 +29,8 @@ std::string text_param(Device& d, const char* name);      // "0.110" for `get tv
 double number_param(Device& d, const char* name);       // 0.11 for `get tv`
 void params_pull(const GlobalOptions& g, const std::string& file);
 void params_push(const GlobalOptions& g, const std::string& file, bool save);
+// The order push sets a file's entries in (the mode and m so that both read back as written).
+std::vector<ParamEntry> push_order(const std::vector<ParamEntry>& entries);
 void log_cmd(const GlobalOptions& g, double duration, const std::string& csv, const std::string& plot, int every);
 struct StepOptions {
     double from = 0, to = 0, duration = 0, settle = 2.0, pre = -1;

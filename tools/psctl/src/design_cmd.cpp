@@ -9,6 +9,7 @@
 #include <string>
 #include <nlohmann/json.hpp>
 
+#include "cli_checks.hpp"
 #include "psdesign/closed_loop.hpp"
 #include "psdesign/sampling_design.hpp"
 #include "psdesign/ziegler_nichols.hpp"
@@ -193,31 +194,31 @@ void add_design_commands(CLI::App& app) {
     auto zn = std::make_shared<ZnOptions>();
     auto* czn = design->add_subcommand("zn", "Ziegler-Nichols PI/PID and Bengtsson's integer coefficients");
     czn->add_option("--gain", zn->gain, "open-loop gain K (output units per input unit)")->required();
-    czn->add_option("--deadtime", zn->deadtime, "dead time L [s]")->required()->check(CLI::PositiveNumber);
-    czn->add_option("--timeconst", zn->timeconst, "time constant T [s]")->required()->check(CLI::PositiveNumber);
-    czn->add_option("--ts", zn->ts, "sample time Ts [s]")->required()->check(CLI::PositiveNumber);
+    czn->add_option("--deadtime", zn->deadtime, "dead time L [s]")->required()->check(positive());
+    czn->add_option("--timeconst", zn->timeconst, "time constant T [s]")->required()->check(positive());
+    czn->add_option("--ts", zn->ts, "sample time Ts [s]")->required()->check(positive());
     czn->add_flag("--json", zn->json, "one JSON object instead of the table");
     czn->callback([zn] { run_zn(*zn); });
 
     auto rc = std::make_shared<RcOptions>();
     auto* crc = design->add_subcommand("rc", "sampling-period and PWM-period rules for an RC plant");
-    crc->add_option("--timeconst", rc->timeconst, "plant time constant T [s]")->capture_default_str()->check(CLI::PositiveNumber);
-    crc->add_option("--vref", rc->vref, "ADC reference = PWM span [V]")->capture_default_str()->check(CLI::PositiveNumber);
-    crc->add_option("--adc-bits", rc->adc_bits, "ADC resolution [bits]")->capture_default_str()->check(CLI::Range(1, 24));
-    crc->add_option("--tw", rc->tw, "desired control dynamics T_w [s]")->capture_default_str()->check(CLI::PositiveNumber);
-    crc->add_option("--top", rc->top, "PWM period for the ripple check [s]")->capture_default_str()->check(CLI::PositiveNumber);
-    crc->add_option("--duty", rc->duty, "duty cycle for the ripple check")->capture_default_str()->check(CLI::Range(0.0, 1.0));
+    crc->add_option("--timeconst", rc->timeconst, "plant time constant T [s]")->capture_default_str()->check(positive());
+    crc->add_option("--vref", rc->vref, "ADC reference = PWM span [V]")->capture_default_str()->check(positive());
+    crc->add_option("--adc-bits", rc->adc_bits, "ADC resolution [bits]")->capture_default_str()->check(between(1, 24));
+    crc->add_option("--tw", rc->tw, "desired control dynamics T_w [s]")->capture_default_str()->check(positive());
+    crc->add_option("--top", rc->top, "PWM period for the ripple check [s]")->capture_default_str()->check(positive());
+    crc->add_option("--duty", rc->duty, "duty cycle for the ripple check")->capture_default_str()->check(between(0.0, 1.0));
     crc->add_flag("--json", rc->json, "one JSON object instead of the table");
     crc->callback([rc] { run_rc(*rc); });
 
     auto lp = std::make_shared<LoopOptions>();
     auto* clp = design->add_subcommand("loop", "closed-loop reference: PS on the ideal RC (Chamraz Fig. 12)");
-    clp->add_option("--kr", lp->kr, "controller gain K_R")->capture_default_str()->check(CLI::PositiveNumber);
-    clp->add_option("--ti", lp->ti, "integral time T_I [s]")->capture_default_str()->check(CLI::PositiveNumber);
-    clp->add_option("--tv", lp->tv, "sampling period T_v [s]")->capture_default_str()->check(CLI::PositiveNumber);
-    clp->add_option("--timeconst", lp->timeconst, "plant time constant T [s]")->capture_default_str()->check(CLI::PositiveNumber);
-    clp->add_option("--w", lp->w, "setpoint step [V]")->capture_default_str()->check(CLI::Range(0.0, 5.0));
-    clp->add_option("--duration", lp->duration, "simulated time [s]")->capture_default_str()->check(CLI::PositiveNumber);
+    clp->add_option("--kr", lp->kr, "controller gain K_R")->capture_default_str()->check(positive());
+    clp->add_option("--ti", lp->ti, "integral time T_I [s]")->capture_default_str()->check(positive());
+    clp->add_option("--tv", lp->tv, "sampling period T_v [s]")->capture_default_str()->check(positive());
+    clp->add_option("--timeconst", lp->timeconst, "plant time constant T [s]")->capture_default_str()->check(positive());
+    clp->add_option("--w", lp->w, "setpoint step [V]")->capture_default_str()->check(between(0.0, 5.0));
+    clp->add_option("--duration", lp->duration, "simulated time [s]")->capture_default_str()->check(positive());
     clp->add_option("--csv", lp->csv, "write the traces (variant,eps,t_s,w_V,y_V,u_V)");
     clp->add_flag("--json", lp->json, "one JSON array instead of the table");
     clp->callback([lp] { run_loop(*lp); });

@@ -44,11 +44,16 @@ std::string printable(const std::string& s) {
     }
     return out;
 }
+std::string seconds_text(double s) {  // "2", "0.5"
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", s);
+    return b;
+}
 }  // namespace
 
 Device::Device(const std::string& port, double timeout_s) : port_(port), timeout_s_(timeout_s) {
     // A line may be half-typed on the device (a terminal before us): an empty line ends it, unanswered.
-    port_.write("\n");
+    port_.write("\n", timeout_s_);
     firmware_ = command("version");
     if (firmware_.rfind("pscontrol ", 0) != 0)
         throw LinkError(port + ": answers something else ('ok " + firmware_ + "' to version): not the pscontrol firmware");
@@ -64,13 +69,15 @@ bool Device::pump(double timeout_s) {
 
 std::string Device::reply_line(const std::string& what) {
     std::string others;
+    // one deadline for the reply, however many other lines arrive before it (a chattering device)
+    const auto deadline = deadline_in(timeout_s_);
     for (;;) {
-        const auto l = port_.read_line(timeout_s_);
+        const auto l = port_.read_line(deadline);
         if (!l) {
             const std::string stray = !others.empty() ? others : port_.stray();
             if (stray.empty())
                 throw LinkError(port_.path() + ": no answer to '" + what + "' within " +
-                                std::to_string(int(timeout_s_)) + " s (is a pscontrol board connected, at 38400 baud?)");
+                                seconds_text(timeout_s_) + " s (is a pscontrol board connected, at 38400 baud?)");
             throw LinkError(port_.path() + ": answers something else to '" + what + "': '" + printable(stray) +
                             "' (not the pscontrol firmware; a board in its bootloader starts the application after 8 s)");
         }
@@ -86,7 +93,7 @@ std::string Device::reply_line(const std::string& what) {
 }
 
 std::string Device::command(const std::string& line) {
-    port_.write(line + "\n");
+    port_.write(line + "\n", timeout_s_);
     const std::string r = reply_line(line);
     if (r.rfind("err", 0) == 0) throw DeviceRefused("'" + line + "': " + (r.size() > 4 ? r.substr(4) : "refused"));
     return r.size() > 3 ? r.substr(3) : "";
@@ -97,8 +104,9 @@ std::vector<std::string> Device::events() {
     const auto eq = r.find('=');
     const int n = eq == std::string::npos ? 0 : std::atoi(r.c_str() + eq + 1);
     std::vector<std::string> out;
+    const auto deadline = deadline_in(timeout_s_ + 0.05 * n);  // ~12 ms a line at 38400 baud, and margin
     while (int(out.size()) < n) {
-        const auto l = port_.read_line(timeout_s_);
+        const auto l = port_.read_line(deadline);
         if (!l) throw LinkError(port_.path() + ": the event list stopped after " + std::to_string(out.size()) + " of " +
                                 std::to_string(n) + " lines");
         if (l->rfind("ev ", 0) == 0) out.push_back(*l);

@@ -39,6 +39,9 @@ public:
     void on_data(std::function<void(const DataLine&)> sink) { sink_ = std::move(sink); }
     // Waits up to timeout_s for lines, feeding data lines to the sink; false if none came.
     bool pump(double timeout_s);
+    // From now on Ctrl-C no longer cuts the waits short: the commands that put the board back (log off,
+    // the mode) run, each still bounded by the timeout.
+    void restoring() { port_.interruptible(false); }
     const std::string& port() const { return port_.path(); }
     const std::string& firmware() const { return firmware_; }
 

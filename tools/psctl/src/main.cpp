@@ -1,16 +1,19 @@
 // psctl: the host CLI for pscontrol boards (real or simulated). Exit status: 0 ok; 1 the device refused
 // (its reason printed), or a push read back differently; 2 bad input (usage, files); 3 no usable link
-// (missing port, no answer, not the pscontrol firmware); 130 interrupted (the board left in its mode).
+// (missing or busy port, no answer, not the pscontrol firmware, samples lost); 130 interrupted (Ctrl-C or
+// SIGTERM; the board left in its mode).
 #include <CLI/CLI.hpp>
-#include <csignal>
 #include <exception>
 #include <iostream>
 
 #include "board_cmd.hpp"
+#include "cli_checks.hpp"
 #include "design_cmd.hpp"
 #include "device.hpp"
 #include "eeprom_image_cmd.hpp"
+#include "interrupt.hpp"
 #include "tune_cmd.hpp"
+#include "usage_error.hpp"
 
 int main(int argc, char** argv) {
     CLI::App app{"psctl - design, tune and talk to a pscontrol board"};
@@ -18,20 +21,22 @@ int main(int argc, char** argv) {
     app.fallthrough();  // `psctl status --port P` as well as `psctl --port P status`
     psctl::GlobalOptions g;
     app.add_option("--port", g.port, "serial port of the board (/dev/ttyUSB0), or pssim's --pty path");
-    app.add_option("--timeout", g.timeout, "seconds to wait for a reply")->capture_default_str()->check(CLI::PositiveNumber);
+    app.add_option("--timeout", g.timeout, "seconds to wait for a reply")->capture_default_str()->check(psctl::positive());
     psctl::add_design_commands(app);
     psctl::add_board_commands(app, g);
     psctl::add_tune_command(app);
     psctl::add_eeprom_image_command(app);
-    // no SA_RESTART: a wait on the port returns, and the command cleans up (log off, mode restored)
-    struct sigaction sa {};
-    sa.sa_handler = [](int) { psctl::g_interrupted = 1; };
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
+    psctl::install_interrupt_handlers();
     try {
         app.parse(argc, argv);
+    } catch (const CLI::Success& e) {
+        return app.exit(e);  // --help
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        std::cerr << "psctl: " << psctl::usage_error_text(app, e) << "\n(psctl --help, or psctl COMMAND --help)\n";
+        return 2;
+    } catch (const psctl::Interrupted&) {
+        std::cerr << "psctl: interrupted\n";
+        return 130;
     } catch (const psctl::DeviceRefused& e) {
         std::cerr << "psctl: the device refused: " << e.what() << "\n";
         return 1;

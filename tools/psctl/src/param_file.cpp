@@ -1,5 +1,7 @@
 #include "param_file.hpp"
 
+#include <sys/stat.h>
+
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -75,11 +77,18 @@ std::vector<ParamEntry> parse_params(const std::string& text, const std::string&
 }
 
 std::vector<ParamEntry> read_param_file(const std::string& path) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+        throw std::invalid_argument(path + ": is a directory, not a parameter file");
     std::ifstream f(path);
     if (!f) throw std::invalid_argument(path + ": cannot read the parameter file");
     std::ostringstream s;
     s << f.rdbuf();
-    return parse_params(s.str(), path);
+    if (f.bad()) throw std::invalid_argument(path + ": cannot read the parameter file");
+    auto entries = parse_params(s.str(), path);
+    // an empty file is a mistake (a failed pull, the wrong name), not "change nothing, successfully"
+    if (entries.empty()) throw std::invalid_argument(path + ": no parameters in the file (empty, or only comments)");
+    return entries;
 }
 
 std::string format_param_file(const std::vector<std::pair<ParamId, std::string>>& values, const std::string& header) {
@@ -90,7 +99,11 @@ std::string format_param_file(const std::vector<std::pair<ParamId, std::string>>
         std::string line = std::string(info.name) + " = " + text;
         if (line.size() < 18) line.resize(18, ' ');
         const std::string unit = pscontrol::param_unit(id);
-        o << line << "  # " << (unit.empty() ? "" : unit + ": ") << pscontrol::param_description(id) << "\n";
+        o << line << "  # " << (unit.empty() ? "" : unit + ": ") << pscontrol::param_description(id);
+        // the range the firmware accepts (an enumeration's choices are in its description)
+        if (info.decimals != pscontrol::kEnumeration)
+            o << " (" << param_text(id, info.min) << " .. " << param_text(id, info.max) << ")";
+        o << "\n";
     }
     return o.str();
 }

@@ -10,6 +10,26 @@ namespace psctl {
 
 using pscontrol::ParamId;
 
+std::vector<ParamEntry> push_order(const std::vector<ParamEntry>& entries) {
+    // The firmware's switch to manual copies the present output into m (bumpless), and a switch to auto
+    // starts from m: so the mode after the law and the setpoint, and m after the mode when the file
+    // says manual (its m is then the output to hold), before it when the file says auto (the switch
+    // starts from it).
+    const ParamEntry* mode = nullptr;
+    const ParamEntry* m = nullptr;
+    std::vector<ParamEntry> order;
+    for (const auto& e : entries) {
+        if (e.id == ParamId::mode) mode = &e;
+        else if (e.id == ParamId::m) m = &e;
+        else order.push_back(e);
+    }
+    const bool manual = mode && mode->text == "manual";
+    if (m && !manual) order.push_back(*m);
+    if (mode) order.push_back(*mode);
+    if (m && manual) order.push_back(*m);
+    return order;
+}
+
 void params_pull(const GlobalOptions& g, const std::string& file) {
     auto d = connect(g);
     const auto now = d->parameters();
@@ -24,7 +44,7 @@ void params_pull(const GlobalOptions& g, const std::string& file) {
     char date[32];
     std::strftime(date, sizeof date, "%Y-%m-%d %H:%M", std::localtime(&t));
     const std::string header = "# pscontrol parameters from " + g.port + " (" + d->firmware() + "), " + date +
-                               "\n# psctl params push FILE sets them, psctl save stores them. name = value  # unit: meaning\n";
+                               "\n# psctl params push FILE sets them, psctl save stores them. name = value  # unit: meaning (range)\n";
     std::ofstream f(file);
     if (!f) throw std::invalid_argument(file + ": cannot write the parameter file");
     f << format_param_file(values, header);
@@ -35,10 +55,7 @@ void params_push(const GlobalOptions& g, const std::string& file, bool save) {
     const auto entries = read_param_file(file);  // the whole file first: nothing is sent if a line is bad
     auto d = connect(g);
     const auto before = d->parameters();
-    // the mode last, so that the values a switch to auto starts from are in place
-    std::vector<ParamEntry> order;
-    for (const auto& e : entries) if (e.id != ParamId::mode) order.push_back(e);
-    for (const auto& e : entries) if (e.id == ParamId::mode) order.push_back(e);
+    const auto order = push_order(entries);
     std::vector<const ParamEntry*> done;
     for (const auto& e : order) {
         const std::string name = pscontrol::param_info(e.id).name;

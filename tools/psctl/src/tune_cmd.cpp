@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli_checks.hpp"
 #include "psdesign/identify.hpp"
 #include "psdesign/sampling_design.hpp"
 #include "psdesign/ziegler_nichols.hpp"
@@ -114,8 +115,8 @@ void add_tune_command(CLI::App& app) {
     auto* tune = app.add_subcommand("tune", "identify K, T (L) from a step CSV and propose parameters");
     tune->add_option("--csv", to->csv, "a step record with columns t_s, u_V, y_V (psctl step)")->required();
     tune->add_option("--model", to->model, "first-order | fopdt")->capture_default_str()->check(CLI::IsMember({"first-order", "fopdt"}));
-    tune->add_option("--tw", to->tw, "desired closed-loop time constant T_w for the PS [s] (default: T)")->check(CLI::PositiveNumber);
-    tune->add_option("--adc-bits", to->adc_bits, "ADC resolution for rule (d)")->capture_default_str()->check(CLI::Range(1, 24));
+    tune->add_option("--tw", to->tw, "desired closed-loop time constant T_w for the PS [s] (default: T)")->check(positive());
+    tune->add_option("--adc-bits", to->adc_bits, "ADC resolution for rule (d)")->capture_default_str()->check(between(1, 24));
     tune->add_flag("--json", to->json, "one JSON object instead of the text");
     tune->callback([to] { run_tune(*to); });
 
