@@ -10,6 +10,8 @@ add_executable(unit_tests
   unit/test_closed_loop_reference.cpp
   unit/test_psctl_design_cli.cpp
   unit/test_psctl_offline_cli.cpp
+  unit/test_psctl_hex_image.cpp
+  unit/test_psctl_usage_cli.cpp
   unit/test_param_table.cpp
   unit/test_eeprom_layout.cpp
   unit/test_identify.cpp
@@ -17,7 +19,8 @@ add_executable(unit_tests
   unit/test_protocol_doc.cpp)
 target_link_libraries(unit_tests PRIVATE pscontrol psdesign psctl_core GTest::gtest_main)
 target_include_directories(unit_tests PRIVATE support)
-target_compile_definitions(unit_tests PRIVATE PSCTL_BIN="$<TARGET_FILE:psctl>" PSC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(unit_tests PRIVATE PSCTL_BIN="$<TARGET_FILE:psctl>" PSC_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                           PSC_FW_DIR="${FW_OUTPUT_DIR}")
 add_dependencies(unit_tests psctl)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 30)
 

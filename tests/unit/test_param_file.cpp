@@ -1,9 +1,15 @@
 // psctl's parameter file: what pull writes, push reads back identically; every bad line is reported with
-// its line number, and nothing is returned when any line is bad.
+// its line number, and nothing is returned when any line is bad; push sets the entries in an order that
+// reads back as written.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
 #include <stdexcept>
 
+#include "board_cmd.hpp"
 #include "param_file.hpp"
 
 using namespace psctl;
@@ -58,4 +64,48 @@ TEST(ParamFile, NamesEveryBadLine) {
     EXPECT_NE(err.find("f.txt:7: expected 'name = value'"), std::string::npos) << err;
     EXPECT_NE(err.find("f.txt:8: td: expected one value"), std::string::npos) << err;
     EXPECT_EQ(errors_of("kr = 1\n"), "");
+}
+
+TEST(ParamFile, PulledFileGivesEachNumbersRangeFromTheTable) {
+    std::vector<std::pair<ParamId, std::string>> v;
+    for (uint8_t i = 0; i < pscontrol::kParamCount; ++i)
+        v.emplace_back(ParamId(i), param_text(ParamId(i), pscontrol::param_info(ParamId(i)).def));
+    const std::string text = format_param_file(v, "");
+    EXPECT_NE(text.find("kr = 1.000          # gain K_R (K_P) (0.000 .. 30.000)\n"), std::string::npos) << text;
+    EXPECT_NE(text.find("tv = 0.110          # s: sampling period T_v (0.001 .. 10.000)\n"), std::string::npos) << text;
+    EXPECT_NE(text.find("m = 0.000           # V: manual output (0.000 .. 5.000)\n"), std::string::npos) << text;
+    // an enumeration's description lists its choices; no numeric range is made up for it
+    EXPECT_NE(text.find("algo = ps           # control law: ps, euler-pi, euler-pid, bilinear-pi, bilinear-pid\n"),
+              std::string::npos) << text;
+}
+
+TEST(ParamFile, AnEmptyFileOrADirectoryIsRefused) {
+    const std::string empty = "/tmp/psctl-test-" + std::to_string(getpid()) + "-empty.txt";
+    std::ofstream(empty) << "# only a comment\n\n";
+    for (const std::string& path : {empty, std::string("/tmp")}) {
+        try {
+            read_param_file(path);
+            ADD_FAILURE() << path << " was read as a parameter file";
+        } catch (const std::invalid_argument& e) {
+            const std::string want = path == empty ? ": no parameters in the file" : ": is a directory";
+            EXPECT_NE(std::string(e.what()).find(path + want), std::string::npos) << e.what();
+        }
+    }
+    std::remove(empty.c_str());
+}
+
+namespace {
+std::string order_of(const std::string& text) {
+    std::string names;
+    for (const auto& e : push_order(parse_params(text, "f"))) names += std::string(pscontrol::param_info(e.id).name) + " ";
+    return names;
+}
+}  // namespace
+
+TEST(ParamFile, PushSetsMAfterASwitchToManualAndBeforeASwitchToAuto) {
+    // the firmware's switch to manual copies the output into m; a switch to auto starts from m
+    EXPECT_EQ(order_of("mode = manual\nm = 2\nkr = 1\nw = 1\n"), "kr w mode m ");
+    EXPECT_EQ(order_of("m = 2\nmode = auto\nkr = 1\n"), "kr m mode ");
+    EXPECT_EQ(order_of("m = 2\nkr = 1\n"), "kr m ");
+    EXPECT_EQ(order_of("mode = manual\nti = 1\n"), "ti mode ");
 }

@@ -69,15 +69,23 @@ struct Recorder {
 };
 
 // Sends each command even if one before it failed (a board that did not answer `log off` in time must
-// still get its mode back); the first failure is returned, empty if all went through.
+// still get its mode back), each once more if its reply did not come (a command lost on the line; all
+// of them can be repeated); the first failure is returned, empty if all went through.
 std::string run_all(Device& d, const std::vector<std::string>& commands) {
     d.restoring();
     std::string first_error;
     for (const auto& c : commands) {
-        try {
-            d.command(c);
-        } catch (const std::exception& e) {
-            if (first_error.empty()) first_error = e.what();
+        for (int attempt = 1;; ++attempt) {
+            try {
+                d.command(c);
+                break;
+            } catch (const LinkError& e) {
+                if (attempt < 2) continue;
+                if (first_error.empty()) first_error = e.what();
+            } catch (const std::exception& e) {
+                if (first_error.empty()) first_error = e.what();
+            }
+            break;
         }
     }
     return first_error;

@@ -69,12 +69,16 @@ bool Device::pump(double timeout_s) {
 
 std::string Device::reply_line(const std::string& what) {
     std::string others;
+    bool data = false;
     // one deadline for the reply, however many other lines arrive before it (a chattering device)
     const auto deadline = deadline_in(timeout_s_);
     for (;;) {
         const auto l = port_.read_line(deadline);
         if (!l) {
             const std::string stray = !others.empty() ? others : port_.stray();
+            if (stray.empty() && data)
+                throw LinkError(port_.path() + ": no reply to '" + what + "' within " + seconds_text(timeout_s_) +
+                                " s, only data lines (the command lost on the line?)");
             if (stray.empty())
                 throw LinkError(port_.path() + ": no answer to '" + what + "' within " +
                                 seconds_text(timeout_s_) + " s (is a pscontrol board connected, at 38400 baud?)");
@@ -85,6 +89,7 @@ std::string Device::reply_line(const std::string& what) {
         if (l->rfind("err", 0) == 0 && (l->size() == 3 || (*l)[3] == ' ')) return *l;
         DataLine d;
         if (parse_data_line(*l, d)) {
+            data = true;
             if (sink_) sink_(d);
         } else if (!is_greeting(*l) && l->rfind("ev ", 0) != 0 && others.empty()) {
             others = *l;

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# A scripted stand-in for a board, on the far end of a socat pty, for the link faults pssim cannot make:
+# it answers psctl's commands like the firmware, writes every command it got into LOG, and misbehaves
+# as told.
+# Usage (socat ... EXEC:"bash fake_board.sh BEHAVIOUR LOG"):
+#   deaf-log-off  the first `log off` is lost (no reply, the data lines go on); the rest answered
+#   gaps          data lines with the sample index jumping (3 lines lost after every 10th)
+#   chatter       a line of text every 50 ms, whatever was asked; no replies
+#   chatter-data  a data line every 50 ms, whatever was asked; no replies
+set -u
+behaviour=$1 log=$2
+: >"$log"
+n=100 logging=0 lost_log_off=0 mode=auto m=0.000
+data_line() { echo "n:$n,w:1000,y:1000,m:1000,e:0,mode:1,sat:0"; }
+while :; do
+    case $behaviour in
+    chatter) echo "chatter $n"; n=$((n + 1)); sleep 0.05; continue ;;
+    chatter-data) data_line; n=$((n + 1)); sleep 0.05; continue ;;
+    esac
+    if ! IFS= read -r -t 0.11 line; then  # a sample period without a command (psctl writes whole lines)
+        if [ "$logging" = 1 ]; then
+            data_line
+            n=$((n + 1))
+            if [ "$behaviour" = gaps ] && [ $((n % 10)) = 0 ]; then n=$((n + 3)); fi
+        fi
+        continue
+    fi
+    line=${line%$'\r'}
+    [ -n "$line" ] || continue
+    echo "$line" >>"$log"
+    case $line in
+    version) echo "ok pscontrol 0.1.0" ;;
+    "get tv") echo "ok tv=0.110" ;;
+    "get eps") echo "ok eps=1.000" ;;
+    "get mode") echo "ok mode=$mode" ;;
+    "get m") echo "ok m=$m" ;;
+    "log on") logging=1; echo "ok log every=1" ;;
+    "log off")
+        if [ "$behaviour" = deaf-log-off ] && [ "$lost_log_off" = 0 ]; then lost_log_off=1; continue; fi
+        logging=0; echo "ok log every=0" ;;
+    "mode "*) mode=${line#mode }; echo "ok mode=$mode" ;;
+    "set m "*) m=${line#set m }; echo "ok m=$m" ;;
+    "set "*) echo "ok ${line#set }" ;;
+    *) echo "err unknown command" ;;
+    esac
+done
