@@ -37,7 +37,7 @@ target_compile_definitions(bench_upload PRIVATE BOOT_HEX="${FW_OUTPUT_DIR}/psboo
 add_dependencies(bench_upload avr_app_images)
 
 # psctl against the simulated board over the pty (tests/sim/psctl_session.sh).
-foreach(_case params refusals tune-rc tune-fopdt image link)
+foreach(_case params refusals tune-rc tune-fopdt image link chatter restore interrupt exclusive manual flash-check)
   add_test(NAME psctl_${_case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/psctl_session.sh ${_case} $<TARGET_FILE:psctl> $<TARGET_FILE:pssim_cli>
             ${FW_OUTPUT_DIR}/pscontrol.hex ${FW_OUTPUT_DIR}/psboot.hex)

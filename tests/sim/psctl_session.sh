@@ -9,6 +9,17 @@
 #               psctl flash uploads the application the same way
 #   link        a missing port, a port nobody answers on, a device that answers something else,
 #               Ctrl-C during a step: clear messages, exit status 3 / 130, the mode restored
+#   chatter     a port that talks without answering: exit 3 within --timeout; SIGTERM acts at once
+#   restore     (scripted board) a lost `log off`: repeated, the mode and m put back, the CSV written;
+#               a capture with lost data lines says how many (exit 3)
+#   interrupt   Ctrl-C / SIGTERM at several instants of a step and a log: mode and m back, the rows so
+#               far written, logging off; Ctrl-C while flash asks for the bootloader: no upload
+#   flash-check a HEX with a bad checksum, for another chip, or the bootloader: refused (exit 2), the
+#               board not reset, avrdude not started
+#   exclusive   a second psctl on the port: "port busy" (exit 3), the first's capture whole
+#   manual      a pulled manual set (mode = manual, m) pushes back exactly, and an auto one from manual;
+#               the pulled file's ranges; empty file and directory refused; m kept across a step;
+#               log --every 2 times
 set -euo pipefail
 case_=$1 psctl=$2 pssim=$3 app=$4 boot=$5
 work=$(mktemp -d)
@@ -18,7 +29,7 @@ stop_sim() {
     if [ -n "$sim_pid" ]; then kill "$sim_pid" 2>/dev/null || true; wait "$sim_pid" 2>/dev/null || true; fi
     sim_pid=
 }
-trap 'stop_sim; rm -rf "$work"' EXIT
+trap 'stop_sim; stop_fake; rm -rf "$work"' EXIT
 start_sim() {  # pssim arguments
     rm -f "$link"
     "$pssim" --pty "$link" --duration 900 "$@" >"$work/sim.log" 2>&1 &
@@ -30,6 +41,33 @@ ps() { "$psctl" --port "$link" "$@"; }
 fail() { echo "FAIL: $*"; exit 1; }
 # name=value of a parameter file, numbers with three decimals (the pulled file's dated header dropped)
 values() { grep -v '^#' "$1" | awk 'NF >= 3 { v = $3; if (v ~ /^[0-9.]+$/) v = sprintf("%.3f", v); print $1 "=" v }'; }
+now() { date +%s.%N; }
+since() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.1f", b - a }'; }
+# wait_for PID SECONDS: its exit status in $waited; fails (status 1, the process killed) if it runs longer
+# (not in $(...): a subshell cannot wait for this shell's children)
+waited=
+wait_for() {
+    for _ in $(seq $(( $2 * 10 ))); do kill -0 "$1" 2>/dev/null || break; sleep 0.1; done
+    if kill -0 "$1" 2>/dev/null; then kill -KILL "$1"; wait "$1" 2>/dev/null; return 1; fi
+    waited=0; wait "$1" || waited=$?
+}
+# consecutive CSV MIN_ROWS [STEP]: the capture's header, at least MIN_ROWS rows, n rising by STEP (no gaps)
+consecutive() {
+    head -1 "$1" | grep -q "^t_s,n,w_V,y_V,m_V,u_V,e_V,mode,sat$" || return 1
+    awk -F, -v min="$2" -v step="${3:-1}" 'NR > 2 && $2 != p + step { bad = 1 } NR > 1 { p = $2; rows++ }
+        END { exit bad || rows < min }' "$1"
+}
+fake_pid=
+start_fake() {  # a scripted board (tests/sim/fake_board.sh) on $work/fake, its commands in $work/fake.log
+    rm -f "$work/fake"
+    socat PTY,link="$work/fake",raw,echo=0 EXEC:"bash $(dirname "$0")/fake_board.sh $1 $work/fake.log" &
+    fake_pid=$!
+    for _ in $(seq 50); do [ -e "$work/fake" ] && break; sleep 0.1; done
+}
+stop_fake() {
+    if [ -n "$fake_pid" ]; then kill "$fake_pid" 2>/dev/null || true; wait "$fake_pid" 2>/dev/null || true; fi
+    fake_pid=
+}
 within() {  # within VALUE EXPECTED RELATIVE: |VALUE - EXPECTED| <= RELATIVE * EXPECTED
     awk -v v="$1" -v e="$2" -v r="$3" 'BEGIN { d = v - e; if (d < 0) d = -d; exit !(d <= r * e) }'
 }
@@ -150,6 +188,180 @@ link)
     [ "$(wc -l <"$work/l.csv")" -ge 10 ] || fail "the capture before Ctrl-C was not written"
     quiet=$( (sleep 1) | timeout 5 socat - "$link",raw,echo=0 | grep -c "^n:" || true)
     [ "$quiet" -eq 0 ] || fail "the board still sends data lines after Ctrl-C ($quiet in 1 s)"
+    ;;
+chatter)
+    # a port that keeps talking without answering: the reply deadline holds whatever arrives
+    for kind in chatter chatter-data; do
+        start_fake "$kind"
+        t0=$(now)
+        rc=0; timeout 30 "$psctl" --port "$work/fake" --timeout 1 status 2>"$work/err.txt" || rc=$?
+        took=$(since "$t0")
+        stop_fake
+        [ "$rc" -eq 3 ] || fail "$kind: exit status $rc after $took s (3 expected): $(cat "$work/err.txt")"
+        awk -v t="$took" 'BEGIN { exit !(t <= 1 + 4) }' || fail "$kind: $took s for --timeout 1"
+    done
+    grep -q "no reply to 'version' within 1 s, only data lines" "$work/err.txt" || fail "message: $(cat "$work/err.txt")"
+    start_fake chatter
+    "$psctl" --port "$work/fake" --timeout 1 status 2>"$work/err.txt" || true
+    grep -q "answers something else to 'version': 'chatter" "$work/err.txt" || fail "message: $(cat "$work/err.txt")"
+    # SIGTERM acts like Ctrl-C at once, also while lines keep coming (a long --timeout)
+    "$psctl" --port "$work/fake" --timeout 60 status 2>"$work/err.txt" &
+    pid=$!
+    sleep 1
+    kill -TERM "$pid"
+    wait_for "$pid" 5 || fail "SIGTERM on a talking link: still running 5 s later"
+    rc=$waited
+    [ "$rc" -eq 130 ] || fail "SIGTERM: exit status $rc: $(cat "$work/err.txt")"
+    stop_fake
+    ;;
+restore)
+    # a board that loses the first `log off` (no reply, the data lines go on): psctl repeats it, and the
+    # mode and m are put back whatever `log off` did
+    start_fake deaf-log-off
+    rc=0; timeout 30 "$psctl" --port "$work/fake" step --from 0.5 --to 3 --settle 0.5 --duration 1 --csv "$work/s.csv" \
+        >"$work/out.txt" 2>&1 || rc=$?
+    [ "$rc" -eq 0 ] || fail "step, a lost log off: exit status $rc: $(cat "$work/out.txt")"
+    tail -4 "$work/fake.log" | tr '\n' ' ' | grep -q "^log off log off mode auto set m 0.000 $" ||
+        fail "step did not restore after a lost log off: $(tr '\n' ' ' <"$work/fake.log")"
+    [ "$(wc -l <"$work/s.csv")" -ge 10 ] || fail "step CSV: $(wc -l <"$work/s.csv") lines"
+    stop_fake
+    start_fake deaf-log-off
+    rc=0; timeout 30 "$psctl" --port "$work/fake" log --duration 1 --csv "$work/l.csv" >"$work/out.txt" 2>&1 || rc=$?
+    [ "$rc" -eq 0 ] || fail "log, a lost log off: exit status $rc: $(cat "$work/out.txt")"
+    [ "$(grep -c "^log off$" "$work/fake.log")" -eq 2 ] || fail "log off not repeated: $(tr '\n' ' ' <"$work/fake.log")"
+    [ "$(wc -l <"$work/l.csv")" -ge 9 ] || fail "log CSV: $(wc -l <"$work/l.csv") lines"
+    stop_fake
+    # data lines lost on the way (n jumps): the capture is written, and says so
+    start_fake gaps
+    rc=0; timeout 30 "$psctl" --port "$work/fake" log --duration 3 --csv "$work/g.csv" >"$work/out.txt" 2>&1 || rc=$?
+    stop_fake
+    [ "$rc" -eq 3 ] || fail "a capture with gaps: exit status $rc: $(cat "$work/out.txt")"
+    grep -Eq "g.csv: [0-9]+ of [0-9]+ samples missing" "$work/out.txt" || fail "message: $(cat "$work/out.txt")"
+    [ "$(wc -l <"$work/g.csv")" -ge 10 ] || fail "the capture with gaps was not written"
+    ;;
+interrupt)
+    start_sim --firmware "$app"
+    # Ctrl-C or SIGTERM at several instants of a step's recording phase (settle 1 s, 0.5 s before the
+    # step, 5 s after): the mode and m back as they were, the CSV with the rows so far
+    ps set m 1.234 >/dev/null
+    for at in INT:2.5 TERM:3.2 INT:4.0 TERM:5.0; do
+        sig=${at%:*} t=${at#*:}
+        rm -f "$work/s.csv"
+        "$psctl" --port "$link" step --from 0.5 --to 3 --settle 1 --duration 5 --csv "$work/s.csv" >"$work/out.txt" 2>&1 &
+        pid=$!
+        sleep "$t"
+        kill -"$sig" "$pid"
+        wait_for "$pid" 15 || fail "SIG$sig at $t s: psctl still running 15 s later"
+        rc=$waited
+        [ "$rc" -eq 130 ] || fail "SIG$sig at $t s: exit status $rc: $(cat "$work/out.txt")"
+        [ "$(ps get mode)" = "mode=auto" ] || fail "SIG$sig at $t s: $(ps get mode): $(cat "$work/out.txt")"
+        [ "$(ps get m)" = "m=1.234" ] || fail "SIG$sig at $t s: $(ps get m) (1.234 before the step)"
+        [ -f "$work/s.csv" ] || fail "SIG$sig at $t s: no CSV: $(cat "$work/out.txt")"
+        consecutive "$work/s.csv" 1 || fail "SIG$sig at $t s: the CSV's rows: $(cat "$work/s.csv")"
+    done
+    # from manual mode: back to manual with the same output
+    ps mode manual >/dev/null && ps set m 2 >/dev/null
+    "$psctl" --port "$link" step --from 0.5 --to 3 --settle 1 --duration 5 --csv "$work/s.csv" >"$work/out.txt" 2>&1 &
+    pid=$!
+    sleep 3
+    kill -INT "$pid"
+    wait_for "$pid" 15 || fail "manual: psctl still running 15 s after Ctrl-C"
+    rc=$waited
+    [ "$rc" -eq 130 ] && [ "$(ps get mode)" = "mode=manual" ] && [ "$(ps get m)" = "m=2.000" ] ||
+        fail "manual: $rc $(ps get mode) $(ps get m)"
+    consecutive "$work/s.csv" 1 || fail "manual: the CSV's rows"
+    ps mode auto >/dev/null
+    # Ctrl-C or SIGTERM during a log: the capture so far, and the board no longer logging
+    for at in INT:1.5 TERM:2.5 INT:3.5; do
+        sig=${at%:*} t=${at#*:}
+        rm -f "$work/l.csv"
+        "$psctl" --port "$link" log --duration 60 --csv "$work/l.csv" >"$work/out.txt" 2>&1 &
+        pid=$!
+        sleep "$t"
+        kill -"$sig" "$pid"
+        wait_for "$pid" 10 || fail "log, SIG$sig at $t s: still running 10 s later"
+        rc=$waited
+        [ "$rc" -eq 130 ] || fail "log, SIG$sig at $t s: exit status $rc: $(cat "$work/out.txt")"
+        consecutive "$work/l.csv" 5 || fail "log, SIG$sig at $t s: the capture: $(cat "$work/out.txt")"
+        quiet=$( (sleep 1) | timeout 5 socat - "$link",raw,echo=0 | grep -c "^n:" || true)
+        [ "$quiet" -eq 0 ] || fail "log, SIG$sig at $t s: the board still sends data lines ($quiet in 1 s)"
+    done
+    stop_sim
+    # Ctrl-C while flash waits for the application's answer: no upload starts
+    socat PTY,link="$work/silent",raw,echo=0 EXEC:"sleep 20" &
+    silent_pid=$!
+    for _ in $(seq 50); do [ -e "$work/silent" ] && break; sleep 0.1; done
+    printf '#!/bin/sh\ntouch "%s"\n' "$work/avrdude-ran" >"$work/avrdude" && chmod +x "$work/avrdude"
+    "$psctl" --port "$work/silent" flash "$app" --avrdude "$work/avrdude" >"$work/out.txt" 2>&1 &
+    pid=$!
+    sleep 0.5
+    kill -INT "$pid"
+    wait_for "$pid" 5 || fail "flash: still running 5 s after Ctrl-C"
+    rc=$waited
+    kill "$silent_pid" 2>/dev/null || true
+    [ "$rc" -eq 130 ] || fail "flash, Ctrl-C: exit status $rc: $(cat "$work/out.txt")"
+    [ ! -e "$work/avrdude-ran" ] || fail "flash started avrdude after Ctrl-C: $(cat "$work/out.txt")"
+    ;;
+exclusive)
+    start_sim --firmware "$app"
+    # one client at a time: a second psctl is told the port is busy, and the first's capture is whole
+    "$psctl" --port "$link" log --duration 4 --csv "$work/l.csv" >"$work/out.txt" 2>&1 &
+    pid=$!
+    sleep 1.5
+    rc=0; ps status >"$work/second.txt" 2>&1 || rc=$?
+    [ "$rc" -eq 3 ] && grep -q "port busy" "$work/second.txt" || fail "a second psctl: exit status $rc: $(cat "$work/second.txt")"
+    wait_for "$pid" 30 || fail "the log did not end"
+    rc=$waited
+    [ "$rc" -eq 0 ] || fail "the first psctl's log: exit status $rc: $(cat "$work/out.txt")"
+    consecutive "$work/l.csv" 30 || fail "the first psctl's capture: $(cat "$work/out.txt")"
+    ps status >/dev/null || fail "the port stayed busy after the first psctl ended"
+    ;;
+manual)
+    start_sim --firmware "$app"
+    # a pulled manual set pushes back exactly: mode = manual and its m
+    ps params pull "$work/a.txt"
+    grep -q "^kr = 1.000 .*(0.000 .. 30.000)$" "$work/a.txt" || fail "no range in the pulled file: $(cat "$work/a.txt")"
+    sed -e 's/^mode = [a-z]*/mode = manual/' -e 's/^m = [0-9.]*/m = 2.000/' "$work/a.txt" >"$work/b.txt"
+    ps params push "$work/b.txt" >"$work/out.txt" 2>&1 || fail "push of a manual set: $(cat "$work/out.txt")"
+    ps params pull "$work/c.txt"
+    diff <(values "$work/b.txt") <(values "$work/c.txt") || fail "the manual set did not push back exactly"
+    # and back to the auto set with its own m, from manual
+    sed -e 's/^m = [0-9.]*/m = 1.500/' "$work/a.txt" >"$work/d.txt"
+    ps params push "$work/d.txt" >"$work/out.txt" 2>&1 || fail "push of the auto set: $(cat "$work/out.txt")"
+    ps params pull "$work/e.txt"
+    diff <(values "$work/d.txt") <(values "$work/e.txt") || fail "the auto set did not push back exactly"
+    # an empty file, a directory: refused, exit status 2, nothing changed
+    : >"$work/empty.txt"
+    for f in "$work/empty.txt" "$work"; do
+        rc=0; ps params push "$f" 2>"$work/err.txt" || rc=$?
+        [ "$rc" -eq 2 ] || fail "push $f: exit status $rc: $(cat "$work/err.txt")"
+    done
+    # a step in auto mode leaves m as it was
+    ps step --from 0.5 --to 3 --settle 0.5 --duration 1 --csv "$work/s.csv" >/dev/null
+    [ "$(ps get mode)" = "mode=auto" ] && [ "$(ps get m)" = "m=1.500" ] || fail "after a step: $(ps get mode) $(ps get m)"
+    # log --every 2: t_s follows the board's time, n * T_v
+    ps log --duration 2 --every 2 --csv "$work/e2.csv" >/dev/null
+    awk -F, 'NR == 3 { d = $1 } END { exit !(d > 0.21 && d < 0.23) }' "$work/e2.csv" ||
+        fail "log --every 2: $(head -4 "$work/e2.csv")"
+    consecutive "$work/e2.csv" 8 2 || fail "log --every 2: the capture"
+    ;;
+flash-check)
+    start_sim --firmware "$app" --bootloader "$boot"
+    sleep 1.5  # the bootloader's listening after power-on
+    ps status >/dev/null
+    printf '#!/bin/sh\ntouch "%s"\n' "$work/avrdude-ran" >"$work/avrdude" && chmod +x "$work/avrdude"
+    # a HEX with a bad checksum, one for the wrong chip, an unknown part: refused before the reset
+    line=$(sed -n 3p "$app") && byte=$(printf %02X $(( 0x${line:9:2} ^ 1 )))  # one data bit flipped
+    sed "3s/^.\{9\}../${line:0:9}$byte/" "$app" >"$work/bad.hex"
+    for args in "$work/bad.hex" "$app --part m88" "$boot" "$app --part m2560"; do
+        rc=0; ps flash $args --avrdude "$work/avrdude" >"$work/out.txt" 2>&1 || rc=$?
+        [ "$rc" -eq 2 ] || fail "flash $args: exit status $rc: $(cat "$work/out.txt")"
+        [ ! -e "$work/avrdude-ran" ] || fail "flash $args started avrdude"
+        # still the application, at once: it was not reset into the bootloader (which listens 8 s)
+        ps --timeout 1 status >/dev/null 2>&1 || fail "flash $args reset the board: $(cat "$work/out.txt")"
+    done
+    ps flash "$work/bad.hex" >"$work/out.txt" 2>&1 || true
+    grep -q "bad.hex:3: bad checksum" "$work/out.txt" || fail "message for the bad checksum: $(cat "$work/out.txt")"
     ;;
 *) echo "unknown case $case_"; exit 2 ;;
 esac
