@@ -7,6 +7,7 @@
 #   gaps          data lines with the sample index jumping (3 lines lost after every 10th)
 #   chatter       a line of text every 50 ms, whatever was asked; no replies
 #   chatter-data  a data line every 50 ms, whatever was asked; no replies
+#   slow          every reply 0.3 s late (a busy line), so that a signal can land inside a sequence
 set -u
 behaviour=$1 log=$2
 : >"$log"
@@ -28,8 +29,10 @@ while :; do
     line=${line%$'\r'}
     [ -n "$line" ] || continue
     echo "$line" >>"$log"
+    if [ "$behaviour" = slow ]; then sleep 0.3; fi
     case $line in
     version) echo "ok pscontrol 0.1.0" ;;
+    get) echo "ok algo=ps mode=$mode kr=1.000 ti=0.500 td=0.000 tv=0.110 eps=1.000 w=0.000 m=$m wsrc=uart" ;;
     "get tv") echo "ok tv=0.110" ;;
     "get eps") echo "ok eps=1.000" ;;
     "get mode") echo "ok mode=$mode" ;;

@@ -231,6 +231,24 @@ restore)
     [ "$(grep -c "^log off$" "$work/fake.log")" -eq 2 ] || fail "log off not repeated: $(tr '\n' ' ' <"$work/fake.log")"
     [ "$(wc -l <"$work/l.csv")" -ge 9 ] || fail "log CSV: $(wc -l <"$work/l.csv") lines"
     stop_fake
+    # Ctrl-C half-way through a push: every value it set is put back (the board's last word on each
+    # parameter is its value before the push)
+    start_fake slow
+    printf 'algo = euler-pi\nkr = 2\nti = 0.4\ntd = 0.1\ntv = 0.05\neps = 0.5\nw = 1\nm = 1\nwsrc = pot\n' >"$work/p.txt"
+    "$psctl" --port "$work/fake" params push "$work/p.txt" >"$work/out.txt" 2>&1 &
+    pid=$!
+    sleep 1.6
+    kill -INT "$pid"
+    wait_for "$pid" 10 || fail "push: still running 10 s after Ctrl-C"
+    rc=$waited
+    stop_fake
+    [ "$rc" -eq 130 ] || fail "push, Ctrl-C: exit status $rc: $(cat "$work/out.txt")"
+    grep -q "^set kr 2.000$" "$work/fake.log" || fail "Ctrl-C came before the push began: $(tr '\n' ' ' <"$work/fake.log")"
+    awk -v before="algo=ps kr=1.000 ti=0.500 td=0.000 tv=0.110 eps=1.000 w=0.000 m=0.000 wsrc=uart" '
+        BEGIN { n = split(before, a, " "); for (i = 1; i <= n; i++) { split(a[i], kv, "="); b[kv[1]] = kv[2] } }
+        $1 == "set" { v[$2] = $3 }
+        END { for (k in v) if (v[k] != b[k]) { print k " left at " v[k]; bad = 1 } exit bad }' "$work/fake.log" ||
+        fail "push, Ctrl-C: not put back ($(tr '\n' ' ' <"$work/fake.log"))"
     # data lines lost on the way (n jumps): the capture is written, and says so
     start_fake gaps
     rc=0; timeout 30 "$psctl" --port "$work/fake" log --duration 3 --csv "$work/g.csv" >"$work/out.txt" 2>&1 || rc=$?

@@ -57,17 +57,24 @@ void params_push(const GlobalOptions& g, const std::string& file, bool save) {
     const auto before = d->parameters();
     const auto order = push_order(entries);
     std::vector<const ParamEntry*> done;
+    auto put_back = [&] {  // what this push changed, newest first
+        for (auto it = done.rbegin(); it != done.rend(); ++it) {
+            const std::string n = pscontrol::param_info((*it)->id).name;
+            d->command("set " + n + " " + before.at(n));
+        }
+    };
     for (const auto& e : order) {
         const std::string name = pscontrol::param_info(e.id).name;
         try {
+            done.push_back(&e);  // before the reply: Ctrl-C while waiting for it puts this one back too
             d->command("set " + name + " " + e.text);
-            done.push_back(&e);
+        } catch (const Interrupted&) {
+            d->restoring();  // Ctrl-C half-way: the board back to the set it had, not a mix
+            put_back();
+            throw;
         } catch (const DeviceRefused& r) {
-            // put back what this push changed, newest first
-            for (auto it = done.rbegin(); it != done.rend(); ++it) {
-                const std::string n = pscontrol::param_info((*it)->id).name;
-                d->command("set " + n + " " + before.at(n));
-            }
+            done.pop_back();
+            put_back();
             throw DeviceRefused(file + ":" + std::to_string(e.line) + ": " + name + " = " + e.text + ": " + r.what() +
                                 " (the " + std::to_string(done.size()) + " values set before it were restored)");
         }
