@@ -231,6 +231,22 @@ restore)
     [ "$(grep -c "^log off$" "$work/fake.log")" -eq 2 ] || fail "log off not repeated: $(tr '\n' ' ' <"$work/fake.log")"
     [ "$(wc -l <"$work/l.csv")" -ge 9 ] || fail "log CSV: $(wc -l <"$work/l.csv") lines"
     stop_fake
+    # a second Ctrl-C while the first one's restore waits for its replies (a slow line) does not cut it
+    # short: log off, the mode and m all go out, and the rows so far are written
+    start_fake slow
+    "$psctl" --port "$work/fake" step --from 0.5 --to 3 --settle 0.5 --duration 5 --csv "$work/s2.csv" >"$work/out.txt" 2>&1 &
+    pid=$!
+    sleep 3.5
+    kill -INT "$pid"
+    sleep 0.4
+    kill -INT "$pid" 2>/dev/null || true
+    wait_for "$pid" 15 || fail "two Ctrl-C: still running 15 s later"
+    rc=$waited
+    stop_fake
+    [ "$rc" -eq 130 ] || fail "two Ctrl-C: exit status $rc: $(cat "$work/out.txt")"
+    tail -3 "$work/fake.log" | tr '\n' ' ' | grep -q "^log off mode auto set m 0.000 $" ||
+        fail "two Ctrl-C: not restored: $(tr '\n' ' ' <"$work/fake.log")"
+    consecutive "$work/s2.csv" 1 || fail "two Ctrl-C: the rows so far: $(cat "$work/out.txt")"
     # Ctrl-C half-way through a push: every value it set is put back (the board's last word on each
     # parameter is its value before the push)
     start_fake slow
