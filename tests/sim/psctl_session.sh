@@ -275,13 +275,13 @@ restore)
     ;;
 interrupt)
     start_sim --firmware "$app"
-    # Ctrl-C or SIGTERM at several instants of a step's recording phase (settle 1 s, 0.5 s before the
+    # Ctrl-C or SIGTERM at several instants of a step's recording phase (settle 0.5 s, 0.5 s before the
     # step, 5 s after): the mode and m back as they were, the CSV with the rows so far
     ps set m 1.234 >/dev/null
     for at in INT:2.5 TERM:3.2 INT:4.0 TERM:5.0; do
         sig=${at%:*} t=${at#*:}
         rm -f "$work/s.csv"
-        "$psctl" --port "$link" step --from 0.5 --to 3 --settle 1 --duration 5 --csv "$work/s.csv" >"$work/out.txt" 2>&1 &
+        "$psctl" --port "$link" step --from 0.5 --to 3 --settle 0.5 --duration 5 --csv "$work/s.csv" >"$work/out.txt" 2>&1 &
         pid=$!
         sleep "$t"
         kill -"$sig" "$pid"
@@ -295,7 +295,7 @@ interrupt)
     done
     # from manual mode: back to manual with the same output
     ps mode manual >/dev/null && ps set m 2 >/dev/null
-    "$psctl" --port "$link" step --from 0.5 --to 3 --settle 1 --duration 5 --csv "$work/s.csv" >"$work/out.txt" 2>&1 &
+    "$psctl" --port "$link" step --from 0.5 --to 3 --settle 0.5 --duration 5 --csv "$work/s.csv" >"$work/out.txt" 2>&1 &
     pid=$!
     sleep 3
     kill -INT "$pid"

@@ -108,6 +108,8 @@ std::vector<std::string> Device::events() {
     const std::string r = command("events");  // "events=N"
     const auto eq = r.find('=');
     const int n = eq == std::string::npos ? 0 : std::atoi(r.c_str() + eq + 1);
+    // the firmware keeps 32 in its ring and a few not yet written: a count far beyond is not a board's
+    if (n < 0 || n > 1000) throw LinkError(port_.path() + ": answers something else to 'events': 'ok " + r + "'");
     std::vector<std::string> out;
     const auto deadline = deadline_in(timeout_s_ + 0.05 * n);  // ~12 ms a line at 38400 baud, and margin
     while (int(out.size()) < n) {
