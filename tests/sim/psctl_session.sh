@@ -15,7 +15,7 @@
 #   interrupt   Ctrl-C / SIGTERM at several instants of a step and a log: mode and m back, the rows so
 #               far written, logging off; Ctrl-C while flash asks for the bootloader: no upload
 #   flash-check a HEX with a bad checksum, for another chip, or the bootloader: refused (exit 2), the
-#               board not reset, avrdude not started
+#               board not reset, avrdude not started; the port stays locked while avrdude runs
 #   exclusive   a second psctl on the port: "port busy" (exit 3), the first's capture whole
 #   manual      a pulled manual set (mode = manual, m) pushes back exactly, and an auto one from manual;
 #               the pulled file's ranges; empty file and directory refused; m kept across a step;
@@ -396,6 +396,12 @@ flash-check)
     done
     ps flash "$work/bad.hex" >"$work/out.txt" 2>&1 || true
     grep -q "bad.hex:3: bad checksum" "$work/out.txt" || fail "message for the bad checksum: $(cat "$work/out.txt")"
+    # while avrdude runs, the port stays psctl's: a psctl started by the "avrdude" is told it is busy
+    printf '#!/bin/sh\n"%s" --port "%s" status >"%s" 2>&1\nexit 0\n' "$psctl" "$link" "$work/during.txt" >"$work/avrdude-probe"
+    chmod +x "$work/avrdude-probe"
+    ps flash "$app" --avrdude "$work/avrdude-probe" >"$work/out.txt" 2>&1 || fail "flash, probe: $(cat "$work/out.txt")"
+    grep -q "entered its bootloader" "$work/out.txt" || fail "flash, probe: $(cat "$work/out.txt")"
+    grep -q "port busy" "$work/during.txt" || fail "the port was free during the upload: $(cat "$work/during.txt")"
     ;;
 *) echo "unknown case $case_"; exit 2 ;;
 esac

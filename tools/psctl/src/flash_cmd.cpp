@@ -23,6 +23,7 @@ void flash_cmd(const GlobalOptions& g, const std::string& hex, const std::string
     // The port stays locked while avrdude runs (avrdude opens it on its own, and does not lock it), so
     // that no other psctl talks into the upload. It is not read meanwhile: avrdude gets every byte.
     std::unique_ptr<Device> d;
+    std::unique_ptr<SerialPort> held;  // the lock alone, when no application answered
     try {
         d = std::make_unique<Device>(g.port, 1.0);
         d->command("boot");  // "ok boot": the application resets into the bootloader, which listens 8 s
@@ -32,6 +33,7 @@ void flash_cmd(const GlobalOptions& g, const std::string& hex, const std::string
         if (std::string(e.what()).find("port busy") != std::string::npos) throw;
         std::cout << "psctl: no application answers on " << g.port << " (" << e.what()
                   << "); assuming the bootloader listens\n";
+        held = std::make_unique<SerialPort>(g.port);
     }
     if (g_interrupted) throw Interrupted();  // Ctrl-C while asking: no upload
     std::vector<std::string> args = {avrdude, "-c", "arduino", "-p", part, "-P", g.port, "-b", "38400",
