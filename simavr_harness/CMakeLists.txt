@@ -7,6 +7,10 @@ add_library(pssim STATIC
   src/adc_feed.cpp
   src/board.cpp
   src/eeprom.cpp
+  src/fuse_reads.cpp
+  src/fuses.cpp
+  src/ihex.cpp
+  src/plant_spec.cpp
   src/pwm_output.cpp
   src/runner.cpp
   src/scenario.cpp

@@ -20,6 +20,7 @@ Board::Board(const BoardOptions& o) : opt_(o), sim_(board::kCpuHz, resolve_mcu(o
     if (!o.application.empty()) sim_.load_application(o.application);
     if (!o.bootloader.empty()) sim_.load_bootloader(o.bootloader);
     if (o.application.empty() && o.bootloader.empty()) throw InputError("no image to run (no firmware, no bootloader)");
+    if (o.fuses) sim_.set_fuses(*o.fuses);
     pwm_ = std::make_unique<PwmOutput>(sim_, o.strict);
     adc_ = std::make_unique<AdcFeed>(sim_);
     uart_ = std::make_unique<Uart>(sim_, board::kUartBaud);

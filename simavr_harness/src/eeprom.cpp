@@ -4,6 +4,10 @@
 #include <simavr/sim_avr.h>
 #include <simavr/sim_io.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstring>
 #include <fstream>
 
@@ -35,11 +39,28 @@ void Eeprom::set_contents(const std::vector<uint8_t>& bytes) {
 }
 
 void Eeprom::load_file(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
+    // The file is the user's: one of the wrong size (another device's dump, a HEX file, anything) is
+    // refused untouched rather than truncated or padded by the save at the end of the run.
     std::vector<uint8_t> bytes(kSize, 0xFF);
-    if (f) {
+    struct stat st;
+    if (::stat(path.c_str(), &st) != 0) {
+        if (errno != ENOENT) throw InputError(path + ": " + std::strerror(errno));
+        // missing: an erased EEPROM, and the file is created at the first save; its directory must
+        // exist and be writable, or the run would fail only at its end
+        const auto slash = path.find_last_of('/');
+        const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+        if (::access(dir.c_str(), W_OK) != 0)
+            throw InputError(path + ": cannot create the EEPROM file (" + dir + ": " + std::strerror(errno) + ")");
+    } else {
+        if (!S_ISREG(st.st_mode)) throw InputError(path + ": not a regular file (an EEPROM file holds 512 bytes)");
+        if (st.st_size != kSize)
+            throw InputError(path + ": " + std::to_string(st.st_size) + " bytes, but an EEPROM file holds exactly " +
+                             std::to_string(kSize) + " (the file is left as it is)");
+        if (::access(path.c_str(), R_OK | W_OK) != 0)
+            throw InputError(path + ": the EEPROM file must be readable and writable (" + std::strerror(errno) + ")");
+        std::ifstream f(path, std::ios::binary);
         f.read(reinterpret_cast<char*>(bytes.data()), kSize);
-        if (f.bad()) throw InputError(path + ": cannot read the EEPROM file");
+        if (!f || f.gcount() != kSize) throw InputError(path + ": cannot read the EEPROM file");
     }
     set_contents(bytes);
 }

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <deque>
 #include <limits>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <unistd.h>
@@ -39,11 +41,57 @@ void press_button(Board& b, int n, bool pressed) {
     avr_raise_irq(avr_io_getirq(b.sim().avr(), AVR_IOCTL_IOPORT_GETIRQ('C'), n), pressed ? 0 : 1);
 }
 
+// The firmware's replies matched to the scenario's uart lines: the firmware answers each command with
+// one line starting with "ok" or "err", in order (docs/protocol.md); data lines and events never start
+// so, and the boot banner is not a reply. A reset loses the commands still waiting for an answer.
+struct ReplyMatcher {
+    bool active = true;
+    std::deque<size_t> pending;        // indices into the scenario's events
+    std::vector<std::string> replies;  // per event; empty: no answer (yet)
+
+    void on_line(const std::string& line) {
+        if (!active || pending.empty()) return;
+        const bool reply = line.rfind("ok", 0) == 0 || line.rfind("err", 0) == 0;
+        const bool banner = line.rfind("ok pscontrol ", 0) == 0 && line.size() >= 6 &&
+                            line.compare(line.size() - 6, 6, " ready") == 0;
+        if (!reply || banner) return;
+        replies[pending.front()] = line;
+        pending.pop_front();
+    }
+};
+
+// The scenario as the firmware took it: refused uart lines dropped, accepted setpoints at the value
+// the firmware's "ok w=V" reply names.
+Scenario as_accepted(const Scenario& sc, const ReplyMatcher& m, RunResult& r) {
+    Scenario out = sc;
+    out.events.clear();
+    for (size_t i = 0; i < sc.events.size(); ++i) {
+        Event e = sc.events[i];
+        const std::string& reply = m.replies[i];
+        if (reply.rfind("err", 0) == 0) {
+            r.refused.push_back({e.where, e.t, e.text, reply});
+            continue;
+        }
+        double v;
+        if (setpoint_of(e, v) && reply.rfind("ok w=", 0) == 0) {
+            char* end = nullptr;
+            const double accepted = std::strtod(reply.c_str() + 5, &end);
+            if (end != reply.c_str() + 5 && std::isfinite(accepted)) e.text = "set w " + reply.substr(5);
+        }
+        out.events.push_back(e);
+    }
+    return out;
+}
+
 }  // namespace
 
 RunResult run_scenario(Board& board, const Scenario& sc, double duration_s, double dt_s) {
     RunResult r;
-    const double end = std::min(duration_s > 0 ? duration_s : sc.end_time(), sc.end_time());
+    const bool fixed_duration = duration_s > 0;
+    const double end = fixed_duration ? duration_s : sc.end_time();
+    auto matcher = std::make_shared<ReplyMatcher>();
+    matcher->replies.resize(sc.events.size());
+    board.uart().on_line([matcher](double, const std::string& line) { matcher->on_line(line); });
     auto run_to = [&](double t) {
         if (!board.run_until(t)) {
             r.avr_stopped = true;
@@ -55,25 +103,37 @@ RunResult run_scenario(Board& board, const Scenario& sc, double duration_s, doub
         }
         return true;
     };
-    for (const Event& e : sc.events) {
+    for (size_t i = 0; i < sc.events.size(); ++i) {
+        const Event& e = sc.events[i];
         if (e.t > end) break;
+        if (e.kind == Event::Kind::end && fixed_duration) continue;  // --duration decides
         if (!run_to(e.t)) break;
         switch (e.kind) {
-            case Event::Kind::uart: board.uart().send_line(e.text, e.t); break;
+            case Event::Kind::uart:
+                board.uart().send_line(e.text, e.t);
+                matcher->pending.push_back(i);
+                break;
             case Event::Kind::load_on: board.set_load(true, e.value); break;
             case Event::Kind::load_off: board.set_load(false, 0); break;
             case Event::Kind::adc: board.adc().set_constant(uint8_t(e.channel), e.value); break;
             case Event::Kind::button_press: press_button(board, e.channel, true); break;
             case Event::Kind::button_release: press_button(board, e.channel, false); break;
-            case Event::Kind::power_cycle: board.power_cycle(); break;
-            case Event::Kind::reset: board.sim().external_reset(); break;
+            case Event::Kind::power_cycle:
+                board.power_cycle();
+                matcher->pending.clear();
+                break;
+            case Event::Kind::reset:
+                board.sim().external_reset();
+                matcher->pending.clear();
+                break;
             case Event::Kind::end: break;
         }
         if (e.kind == Event::Kind::end) break;
     }
     if (!r.avr_stopped && r.strict_failure.empty()) run_to(end);
     r.end_s = board.sim().time();
-    compute_metrics(sc, board.trace(dt_s), r);
+    matcher->active = false;  // the listener stays registered with the board's UART
+    compute_metrics(as_accepted(sc, *matcher, r), board.trace(dt_s), r);
     return r;
 }
 
@@ -145,6 +205,10 @@ std::string metrics_table(const RunResult& r) {
                       s.m.ss_error * 1000.0, s.m.ripple * 1000.0);
         o << buf;
     }
+    if (!r.refused.empty()) {
+        o << "refused by the firmware (not in the metrics):\n";
+        for (const auto& f : r.refused) o << "  " << f.where << ": '" << f.command << "' -> " << f.reply << "\n";
+    }
     if (!r.loads.empty()) {
         o << "load events:\n    t [s]  load        max deviation  band     recovery\n";
         for (const auto& l : r.loads) {
@@ -172,6 +236,9 @@ std::string metrics_json(const RunResult& r, const std::string& scenario, const 
                               {"settling_1pct_s", s.m.settling_1pct_s},
                               {"ss_error_mV", s.m.ss_error * 1000.0},
                               {"ripple_mV", s.m.ripple * 1000.0}});
+    j["refused"] = nlohmann::ordered_json::array();
+    for (const auto& f : r.refused)
+        j["refused"].push_back({{"where", f.where}, {"t_s", f.t_s}, {"command", f.command}, {"reply", f.reply}});
     j["loads"] = nlohmann::ordered_json::array();
     for (const auto& l : r.loads)
         j["loads"].push_back({{"t_s", l.t_s},

@@ -1,5 +1,8 @@
 #include "pssim/simulator.hpp"
 
+#include "fuse_reads.hpp"
+#include "pssim/ihex.hpp"
+
 #include <simavr/avr_uart.h>
 #include <simavr/sim_avr.h>
 #include <simavr/sim_elf.h>
@@ -48,6 +51,25 @@ bool is_elf(const std::string& path) {
     char m[4] = {};
     f.read(m, 4);
     return f.gcount() == 4 && std::memcmp(m, "\x7f" "ELF", 4) == 0;
+}
+
+// An ELF for the AVR: 32-bit, little-endian, e_machine EM_AVR (83); InputError otherwise.
+void check_avr_elf(const std::string& path) {
+    if (elf_version(EV_CURRENT) == EV_NONE) throw std::runtime_error("libelf: version mismatch");
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    if (fd < 0) throw InputError(path + ": cannot open");
+    std::string problem;
+    Elf* e = elf_begin(fd, ELF_C_READ, nullptr);
+    GElf_Ehdr h;
+    if (!e || elf_kind(e) != ELF_K_ELF || !gelf_getehdr(e, &h)) {
+        problem = "not a readable ELF file";
+    } else if (h.e_ident[EI_CLASS] != ELFCLASS32 || h.e_ident[EI_DATA] != ELFDATA2LSB || h.e_machine != EM_AVR) {
+        problem = "not an AVR image (ELF " + std::string(h.e_ident[EI_CLASS] == ELFCLASS64 ? "64" : "32") +
+                  "-bit for machine " + std::to_string(h.e_machine) + "; an AVR ELF is 32-bit, machine 83)";
+    }
+    if (e) elf_end(e);
+    ::close(fd);
+    if (!problem.empty()) throw InputError(path + ": " + problem);
 }
 
 // The value (and size) of a symbol in an ELF file (simavr's own list has code symbols only); 0 if absent.
@@ -175,6 +197,9 @@ Simulator::Simulator(uint32_t frequency_hz, const std::string& mcu) : frequency_
     hook_->io.reset = ResetHook::on_reset;
     hook_->sim = this;
     avr_register_io(avr_, &hook_->io);
+
+    fuses_ = documented_fuses(mcu);
+    fuse_reads_ = std::make_unique<FuseReads>(*this);
 }
 
 Simulator::~Simulator() {
@@ -184,6 +209,7 @@ Simulator::~Simulator() {
 
 void Simulator::load_image(const std::string& path, bool bootloader) {
     if (is_elf(path)) {
+        check_avr_elf(path);  // libsimavr's reader crashes on some ELFs for other machines (/bin/ls)
         auto fw = std::make_unique<elf_firmware_t>();
         std::memset(fw.get(), 0, sizeof *fw);
         if (elf_read_firmware(path.c_str(), fw.get()) != 0 || fw->flashsize == 0)
@@ -204,23 +230,13 @@ void Simulator::load_image(const std::string& path, bool bootloader) {
         }
         return;
     }
-    ihex_chunk_p chunks = nullptr;
-    const int n = read_ihex_chunks(path.c_str(), &chunks);
-    if (n <= 0) throw InputError(path + ": neither an ELF nor a valid Intel HEX file");
+    // every record checked before a byte is loaded (simavr's reader loads a file with bad checksums)
+    const std::vector<HexChunk> chunks = read_intel_hex(path, flash_size());
     uint32_t lowest = 0xFFFFFFFF;
-    for (int i = 0; i < n; ++i) {
-        if (chunks[i].baseaddr >= 0x810000) continue;  // EEPROM records are ignored here
-        if (chunks[i].baseaddr + chunks[i].size > flash_size()) {
-            for (int k = 0; k < n; ++k) std::free(chunks[k].data);
-            std::free(chunks);
-            throw InputError(path + ": data beyond the " + std::to_string(flash_size() / 1024) + " KB flash");
-        }
-        avr_loadcode(avr_, chunks[i].data, chunks[i].size, chunks[i].baseaddr);
-        lowest = std::min(lowest, chunks[i].baseaddr);
+    for (const HexChunk& c : chunks) {
+        avr_loadcode(avr_, const_cast<uint8_t*>(c.data.data()), uint32_t(c.data.size()), c.address);
+        lowest = std::min(lowest, c.address);
     }
-    for (int i = 0; i < n; ++i) std::free(chunks[i].data);
-    std::free(chunks);
-    if (lowest == 0xFFFFFFFF) throw InputError(path + ": no flash data");
     if (bootloader) {
         if (lowest == 0) throw InputError(path + ": bootloader image starts at 0, not in the boot section");
         boot_address_ = lowest;
@@ -362,10 +378,14 @@ bool Simulator::run_until_cycle(uint64_t cycle) {
         // stack is caught before simavr lets SP wrap around)
         const uint16_t sp = uint16_t(avr_->data[kSpl] | (avr_->data[kSph] << 8));
         const bool close = bss_end_ && sp < bss_end_ + 32;
-        avr_->run_cycle_limit = (instruction_hook_ || close) ? 1 : (left < 1000 ? left : 1000);
+        // right after SPMCSR = BLBSET | SPMEN: one instruction at a time, an LPM reads a fuse byte
+        const bool fuse_window = fuse_reads_->window_open();
+        avr_->run_cycle_limit = (instruction_hook_ || close || fuse_window) ? 1 : (left < 1000 ? left : 1000);
+        const bool fuse_lpm = fuse_window && fuse_reads_->before_step();
         const uint64_t before = avr_->cycle;
         const uint32_t pc = avr_->pc;
         const int state = avr_run(avr_);
+        if (fuse_lpm) fuse_reads_->after_step();
         watch_stack();
         if (instruction_hook_) instruction_hook_(pc, avr_->cycle - before);
         if (avr_->state == cpu_Crashed) return false;

@@ -1,5 +1,6 @@
 // pssim: run the pscontrol firmware in simavr with the RC plant (or another model) on the PWM pin.
-// See docs/simulation.md. Exit status: 0 done, 1 the AVR crashed or --strict stopped the run, 2 bad input.
+// See docs/simulation.md. Exit status: 0 done, 1 the AVR crashed or --strict stopped the run, 2 bad input
+// (nothing run, no file touched), 3 the run completed but the firmware refused a scenario line.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -11,15 +12,18 @@
 #include <memory>
 #include <set>
 #include <sstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
-#include "psdesign/linear_plant.hpp"
-#include "psdesign/rc_plant.hpp"
 #include "pssim/board.hpp"
+#include "pssim/plant_spec.hpp"
 #include "pssim/runner.hpp"
 #include "pssim/scenario.hpp"
 
 namespace {
+
+using pssim::InputError;
+using pssim::make_plant;
 
 volatile std::sig_atomic_t g_interrupted = 0;
 
@@ -31,46 +35,37 @@ std::string exe_dir() {
     return p.substr(0, p.find_last_of('/'));
 }
 
-bool exists(const std::string& p) { return access(p.c_str(), R_OK) == 0; }
+// An input file named on the command line: a readable regular file, or InputError naming the option.
+void require_file(const std::string& option, const std::string& path, const char* what) {
+    struct stat st;
+    if (::stat(path.c_str(), &st) != 0)
+        throw InputError(option + " " + path + ": no such " + what + (option == "--firmware" ? " (build it, or give --firmware)" : ""));
+    if (S_ISDIR(st.st_mode)) throw InputError(option + " " + path + ": a directory, not " + std::string("a ") + what + " file");
+    if (!S_ISREG(st.st_mode)) throw InputError(option + " " + path + ": not a regular file");
+    if (::access(path.c_str(), R_OK) != 0) throw InputError(option + " " + path + ": not readable");
+}
 
-std::unique_ptr<psdesign::Plant> make_plant(const std::string& spec) {
-    // rc | first:K,T | fopdt:K,L,T | second:K,wn,zeta
-    const auto colon = spec.find(':');
-    const std::string kind = spec.substr(0, colon);
-    std::vector<double> a;
-    if (colon != std::string::npos) {
-        std::stringstream ss(spec.substr(colon + 1));
-        for (std::string x; std::getline(ss, x, ',');) {
+// CLI11's PositiveNumber and Range let NaN through (every comparison with NaN is false).
+CLI::Validator finite_positive() {
+    return CLI::Validator(
+        [](std::string& s) -> std::string {
             char* end = nullptr;
-            const double v = std::strtod(x.c_str(), &end);
-            if (x.empty() || *end) throw pssim::InputError("--plant " + spec + ": '" + x + "' is not a number");
-            a.push_back(v);
-        }
-    }
-    auto need = [&](size_t n) {
-        if (a.size() != n) throw pssim::InputError("--plant " + spec + ": " + kind + " takes " + std::to_string(n) + " numbers");
-    };
-    try {
-        if (kind == "rc") {
-            need(0);
-            return std::make_unique<psdesign::RcPlant>();
-        }
-        if (kind == "first") {
-            need(2);
-            return std::make_unique<psdesign::LinearPlant>(psdesign::LinearPlant::first_order(a[0], a[1]));
-        }
-        if (kind == "fopdt") {
-            need(3);
-            return std::make_unique<psdesign::LinearPlant>(psdesign::LinearPlant::fopdt(a[0], a[1], a[2]));
-        }
-        if (kind == "second") {
-            need(3);
-            return std::make_unique<psdesign::LinearPlant>(psdesign::LinearPlant::second_order(a[0], a[1], a[2]));
-        }
-    } catch (const std::invalid_argument& e) {
-        throw pssim::InputError("--plant " + spec + ": " + e.what());
-    }
-    throw pssim::InputError("--plant " + spec + ": unknown model (rc, first:K,T, fopdt:K,L,T, second:K,wn,zeta)");
+            const double v = std::strtod(s.c_str(), &end);
+            if (s.empty() || *end || !std::isfinite(v) || !(v > 0)) return "'" + s + "' is not a positive number of seconds";
+            return "";
+        },
+        "POSITIVE");
+}
+CLI::Validator finite_range(double lo, double hi) {
+    return CLI::Validator(
+        [lo, hi](std::string& s) -> std::string {
+            char* end = nullptr;
+            const double v = std::strtod(s.c_str(), &end);
+            if (s.empty() || *end || !std::isfinite(v) || v < lo || v > hi)
+                return "'" + s + "' is not a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+            return "";
+        },
+        "NUMBER");
 }
 
 // Sends "set NAME VALUE" for each --set and waits for the firmware's answers; err -> InputError.
@@ -111,16 +106,18 @@ pssim::Scenario without_settings(pssim::Scenario sc, const std::set<std::string>
 }
 
 struct Options {
-    std::string firmware, bootloader, scenario = "fig12", eeprom, csv, json, vcd, plot, pty, plant = "rc", mcu;
+    std::string firmware, bootloader, scenario = "fig12", eeprom, csv, json, vcd, plot, pty, plant = "rc", mcu, fuses;
     std::vector<std::string> sets;
-    double duration = -1, speed = 1.0, dt = 0.001;
+    double duration = 0, speed = 1.0, dt = 0.001;  // duration 0: not given (the scenario's end / until killed)
     bool strict = false, bench = false, verbose = false;
 };
 
 // The same image and the same UART input, but no plant, no ADC feed, no PWM capture, no trace: what
 // the harness costs on top of libsimavr.
 double run_bare(const Options& o, const pssim::Scenario& sc, uint64_t cycles) {
-    pssim::Simulator sim(8000000, pssim::resolve_mcu(o.mcu, o.firmware, o.bootloader));
+    const std::string mcu = pssim::resolve_mcu(o.mcu, o.firmware, o.bootloader);
+    pssim::Simulator sim(8000000, mcu);
+    if (!o.fuses.empty()) sim.set_fuses(pssim::parse_fuses(o.fuses));
     if (!o.firmware.empty()) sim.load_application(o.firmware);
     if (!o.bootloader.empty()) sim.load_bootloader(o.bootloader);
     pssim::Uart uart(sim, 38400);
@@ -137,8 +134,11 @@ double run_bare(const Options& o, const pssim::Scenario& sc, uint64_t cycles) {
 
 int run(const Options& o) {
     pssim::BoardOptions bo{o.firmware, o.bootloader, o.eeprom, o.strict, o.mcu};
+    if (!o.fuses.empty()) bo.fuses = pssim::parse_fuses(o.fuses);
+    if (!pssim::is_preset(o.scenario)) require_file("--scenario", o.scenario, "scenario");
     pssim::Scenario sc = pssim::is_preset(o.scenario) ? pssim::preset_scenario(o.scenario)
                                                       : pssim::parse_scenario_file(o.scenario);
+    auto plant = make_plant(o.plant);  // checked before the board exists, so a bad spec costs nothing
     std::vector<std::pair<std::string, std::string>> sets;
     std::set<std::string> names;
     for (const auto& s : o.sets) {
@@ -151,7 +151,7 @@ int run(const Options& o) {
     sc = without_settings(sc, names);
 
     pssim::Board board(bo);
-    board.use_plant(make_plant(o.plant));
+    board.use_plant(std::move(plant));
     if (o.verbose)
         board.uart().on_line([](double t, const std::string& line) {
             // bytes outside printable ASCII (a bootloader's binary replies, NUL) as \xNN
@@ -230,9 +230,17 @@ int run(const Options& o) {
     } else {
         std::fputs(pssim::metrics_table(r).c_str(), stdout);
         const pssim::StackReport st = board.sim().stack_report();
-        std::printf("stack: %d bytes free at the high-water mark (SRAM 0x%03x..0x%03x used)\n", st.free_bytes(),
-                    st.high_water, st.ramend);
+        if (st.high_water > st.ramend)
+            std::printf("stack: SRAM never written by the stack\n");
+        else if (st.bss_end == 0)  // a HEX image has no _end: how much is free is unknown
+            std::printf("stack: reached 0x%03x (SRAM 0x%03x..0x%03x used; the end of .bss is unknown for a HEX image)\n",
+                        st.high_water, st.high_water, st.ramend);
+        else
+            std::printf("stack: %d bytes free at the high-water mark (SRAM 0x%03x..0x%03x used)\n", st.free_bytes(),
+                        st.high_water, st.ramend);
     }
+    for (const auto& f : r.refused)
+        std::fprintf(stderr, "pssim: %s: the firmware refused '%s': %s\n", f.where.c_str(), f.command.c_str(), f.reply.c_str());
     if (!r.strict_failure.empty()) {
         std::fprintf(stderr, "pssim: --strict: %s\n", r.strict_failure.c_str());
         return 1;
@@ -241,7 +249,7 @@ int run(const Options& o) {
         std::fprintf(stderr, "pssim: the AVR stopped at %.6f s: %s\n", board.sim().time(), board.sim().state_name().c_str());
         return 1;
     }
-    return 0;
+    return r.refused.empty() ? 0 : 3;
 }
 
 }  // namespace
@@ -256,17 +264,19 @@ int main(int argc, char** argv) {
     app.add_option("--bootloader", bootloader_opt, "bootloader image (ELF or HEX), e.g. build/fw/psboot.hex; none by default");
     app.add_option("--scenario", o.scenario, "scenario file or preset (fig12, fig13)")->capture_default_str();
     app.add_option("--set", o.sets, "NAME=VALUE firmware parameter set through its command protocol (repeatable)");
-    app.add_option("--duration", o.duration, "simulated seconds (default: the scenario's end)");
+    app.add_option("--duration", o.duration, "simulated seconds, run in full even past the scenario's end (default: the scenario's end)")
+        ->check(finite_positive());
     app.add_option("--eeprom", o.eeprom, "EEPROM file: loaded at start, saved at power cycles and at the end");
     app.add_option("--csv", o.csv, "trace: t_s,y_V,u_V,adc,load,w_V,m_V every --dt");
     app.add_option("--json", o.json, "metrics as one JSON object");
     app.add_option("--vcd", o.vcd, "value change dump for GTKWave");
     app.add_option("--plot", o.plot, "PNG of w, y and u against time (gnuplot)");
     app.add_option("--pty", o.pty, "expose UART0 as a pseudo-terminal linked from PATH, run in real time");
-    app.add_option("--speed", o.speed, "real-time factor with --pty")->capture_default_str()->check(CLI::PositiveNumber);
-    app.add_option("--dt", o.dt, "trace step [s]")->capture_default_str()->check(CLI::Range(1e-5, 1.0));
+    app.add_option("--speed", o.speed, "real-time factor with --pty")->capture_default_str()->check(finite_positive());
+    app.add_option("--dt", o.dt, "trace step [s]")->capture_default_str()->check(finite_range(1e-5, 1.0));
     app.add_option("--plant", o.plant, "rc | first:K,T | fopdt:K,L,T | second:K,wn,zeta")->capture_default_str();
     app.add_option("--mcu", o.mcu, "atmega168 | atmega88 | atmega328p [from the ELF; atmega168 for HEX]");
+    app.add_option("--fuses", o.fuses, "L,H,E,LOCK hex bytes software reads as fuses [the documented E2,DD,FC,EF]");
     app.add_flag("--strict", o.strict, "fail when the firmware uses Timer1 in a way simavr 1.6 emulates wrongly");
     app.add_flag("-v,--verbose", o.verbose, "print every line the firmware sends, with its simulated time (other bytes as \\xNN)");
     app.add_flag("--bench", o.bench, "print simulated seconds per wall second, harness vs bare libsimavr");
@@ -279,9 +289,8 @@ int main(int argc, char** argv) {
     if (!firmware_opt.empty()) o.firmware = firmware_opt == "none" ? "" : firmware_opt;
     if (!bootloader_opt.empty()) o.bootloader = bootloader_opt == "none" ? "" : bootloader_opt;
     try {
-        if (!o.firmware.empty() && !exists(o.firmware))
-            throw pssim::InputError(o.firmware + ": no such image (build it, or give --firmware)");
-        if (!o.bootloader.empty() && !exists(o.bootloader)) throw pssim::InputError(o.bootloader + ": no such image");
+        if (!o.firmware.empty()) require_file("--firmware", o.firmware, "image");
+        if (!o.bootloader.empty()) require_file("--bootloader", o.bootloader, "image");
         return run(o);
     } catch (const pssim::InputError& e) {
         std::fprintf(stderr, "pssim: %s\n", e.what());

@@ -16,7 +16,9 @@ LinearPlant::LinearPlant(Eigen::MatrixXd a, Eigen::VectorXd b, Eigen::RowVectorX
 }
 
 LinearPlant LinearPlant::first_order(double k, double t) {
-    if (!(t > 0)) throw std::invalid_argument("first_order: T must be positive");
+    // NaN passes a plain "t <= 0" test and then poisons every output: finiteness is checked too
+    if (!std::isfinite(k)) throw std::invalid_argument("first_order: K must be finite");
+    if (!(t > 0) || !std::isfinite(t)) throw std::invalid_argument("first_order: T must be positive and finite");
     Eigen::MatrixXd a(1, 1);
     a << -1.0 / t;
     Eigen::VectorXd b(1);
@@ -28,13 +30,14 @@ LinearPlant LinearPlant::first_order(double k, double t) {
 
 LinearPlant LinearPlant::fopdt(double k, double l, double t) {
     LinearPlant p = first_order(k, t);
-    if (l < 0) throw std::invalid_argument("fopdt: L must not be negative");
+    if (!(l >= 0) || !std::isfinite(l)) throw std::invalid_argument("fopdt: L must be finite and not negative");
     p.delay_ = l;
     return p;
 }
 
 LinearPlant LinearPlant::second_order(double k, double wn, double zeta) {
-    if (!(wn > 0) || zeta < 0) throw std::invalid_argument("second_order: need wn > 0, zeta >= 0");
+    if (!std::isfinite(k) || !(wn > 0) || !std::isfinite(wn) || !(zeta >= 0) || !std::isfinite(zeta))
+        throw std::invalid_argument("second_order: need a finite K, finite wn > 0 and zeta >= 0");
     Eigen::MatrixXd a(2, 2);
     a << 0.0, 1.0, -wn * wn, -2.0 * zeta * wn;
     Eigen::VectorXd b(2);

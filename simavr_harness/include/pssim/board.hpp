@@ -9,6 +9,7 @@
 #pragma once
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,7 @@ struct BoardOptions {
     std::string eeprom_file;  // loaded at start, saved at power cycles and at the end; empty = none
     bool strict = false;      // fail on Timer1 patterns simavr 1.6 emulates wrongly
     std::string mcu = "";     // empty: the image says (resolve_mcu)
+    std::optional<Fuses> fuses = std::nullopt;  // what software reads as fuses; empty: documented_fuses(mcu)
 };
 
 struct TraceRow {

@@ -29,7 +29,9 @@ public:
 
     explicit Eeprom(Simulator& sim);
 
-    void load_file(const std::string& path);  // missing file: erased
+    // A missing file is an erased EEPROM (created at the first save); one that is not exactly kSize
+    // bytes, not a regular file or not writable is refused (InputError) and left untouched.
+    void load_file(const std::string& path);
     void save_file(const std::string& path) const;
     std::vector<uint8_t> contents() const;
     void set_contents(const std::vector<uint8_t>& bytes);

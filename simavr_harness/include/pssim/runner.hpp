@@ -24,16 +24,28 @@ struct LoadResult {
     double recovery_s;        // from the event until |y - w| stays within the band; -1 never
 };
 
+// A scenario `uart` line the firmware answered with `err ...` (docs/protocol.md: every reply is one
+// line starting with ok or err; replies are matched to the scenario's lines in order).
+struct Refusal {
+    std::string where;    // FILE:LINE of the scenario line
+    double t_s;           // when it was sent
+    std::string command;  // the line sent
+    std::string reply;    // the firmware's answer, "err ..."
+};
+
 struct RunResult {
-    std::vector<StepResult> steps;
+    std::vector<StepResult> steps;  // the setpoint steps the firmware accepted
+    std::vector<Refusal> refused;
     std::vector<LoadResult> loads;
     double end_s = 0;
     bool avr_stopped = false;     // crashed or `cli; sleep`
     std::string strict_failure;   // set when --strict stopped the run
 };
 
-// Runs the events in time order (each applied when the simulation reaches its time). Setpoint steps
-// are the "uart set w <V>" events.
+// Runs the events in time order (each applied when the simulation reaches its time) for duration_s
+// simulated seconds (events after it are not run, a scenario's `end` does not cut it short), or, if
+// duration_s <= 0, until the scenario's end. Setpoint steps are the "uart set w <V>" events the
+// firmware accepted (at the value its `ok w=...` reply names); refused lines are listed in `refused`.
 RunResult run_scenario(Board& board, const Scenario& sc, double duration_s, double dt_s = 0.001);
 
 void compute_metrics(const Scenario& sc, const std::vector<TraceRow>& trace, RunResult& r);

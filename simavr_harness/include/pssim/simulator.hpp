@@ -3,6 +3,7 @@
 //  - 8 MHz, AVCC = AREF = 5.000 V and LOG_WARNING set explicitly (simavr defaults: 1 MHz, 3.3 V, silent);
 //  - no wall-clock sleep throttle and no UART poll-sleep in batch runs; real-time pacing only on request;
 //  - the bootloader's start address as reset vector (fuses are not applied);
+//  - fuse and lock reads from software answered with the chip's fuses (simavr returns flash bytes);
 //  - a real power-on: PORF set, SRAM filled with a pattern; external reset sets EXTRF;
 //  - the stack pointer watched against the end of .bss (simavr does not detect an overflow), with the
 //    high-water mark read from the painted SRAM.
@@ -14,6 +15,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "pssim/fuses.hpp"
 
 struct avr_t;
 
@@ -59,6 +62,11 @@ public:
     void load_bootloader(const std::string& path);
     bool has_bootloader() const { return boot_address_ != 0; }
     uint32_t boot_address() const { return boot_address_; }
+
+    // The fuse and lock bytes software reads (LPM after SPMCSR = BLBSET | SPMEN); the documented ones
+    // for the device by default (documented_fuses). Not applied otherwise (clock, BOOTRST, ...).
+    void set_fuses(const Fuses& f) { fuses_ = f; }
+    const Fuses& fuses() const { return fuses_; }
 
     // Power-on reset: I/O cleared, SRAM painted, MCUSR = PORF, PC = reset vector. Call before running.
     void power_on();
@@ -106,6 +114,7 @@ public:
 private:
     struct Timer;
     struct ResetHook;
+    struct FuseReads;
     void load_image(const std::string& path, bool bootloader);
     void pace();
     // simavr 1.6 runs a polling loop with interrupts off up to its next cycle timer in one avr_run,
@@ -127,6 +136,8 @@ private:
     uint64_t cycle_start_ = 0;
     std::vector<std::unique_ptr<Timer>> timers_;
     std::unique_ptr<ResetHook> hook_;
+    std::unique_ptr<FuseReads> fuse_reads_;
+    Fuses fuses_;
     std::vector<std::string> warnings_;
     std::function<void(uint32_t, uint64_t)> instruction_hook_;
     std::string app_path_;
