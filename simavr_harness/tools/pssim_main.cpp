@@ -233,8 +233,8 @@ int run(const Options& o) {
         if (st.high_water > st.ramend)
             std::printf("stack: SRAM never written by the stack\n");
         else if (st.bss_end == 0)  // a HEX image has no _end: how much is free is unknown
-            std::printf("stack: reached 0x%03x (SRAM 0x%03x..0x%03x used; the end of .bss is unknown for a HEX image)\n",
-                        st.high_water, st.high_water, st.ramend);
+            std::printf("stack: free bytes unknown (a HEX image or no application: no end of .bss); SRAM written "
+                        "from 0x%03x to 0x%03x\n", st.high_water, st.ramend);
         else
             std::printf("stack: %d bytes free at the high-water mark (SRAM 0x%03x..0x%03x used)\n", st.free_bytes(),
                         st.high_water, st.ramend);
@@ -285,6 +285,10 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         const int rc = app.exit(e);
         return rc == 0 ? 0 : 2;
+    }
+    if (app.count("--fuses") && o.fuses.empty()) {  // an empty --fuses '' must not mean "the defaults"
+        std::fprintf(stderr, "pssim: --fuses '': expected four hex bytes L,H,E,LOCK (e.g. E2,DD,FC,EF)\n");
+        return 2;
     }
     if (!firmware_opt.empty()) o.firmware = firmware_opt == "none" ? "" : firmware_opt;
     if (!bootloader_opt.empty()) o.bootloader = bootloader_opt == "none" ? "" : bootloader_opt;

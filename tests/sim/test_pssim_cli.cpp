@@ -7,9 +7,14 @@
 #include <nlohmann/json.hpp>
 
 #include "run_command.hpp"
+#include <cmath>
+#include <random>
+#include <sstream>
 #include <string>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <vector>
 
 namespace {
 
@@ -19,7 +24,64 @@ Result pssim(const std::string& args) { return testsupport::run_command(std::str
 
 std::string probe() { return std::string("--firmware ") + PROBE_ELF; }
 
+std::string tmp(const char* tag);
+
+// The probe image with a scenario of its own commands (the default fig12 speaks the application's
+// protocol: the probe refuses its lines, exit 3).
+std::string probe_run() {
+    static const std::string sc = [] {
+        const std::string f = tmp("probe.txt");
+        std::ofstream(f) << "0.02 uart pwm 2 614\n";
+        return f;
+    }();
+    return probe() + " --scenario " + sc;
+}
+
 std::string tmp(const char* tag) { return "/tmp/pssim-cli-" + std::string(tag) + "-" + std::to_string(getpid()); }
+
+std::string slurp(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+// One Intel HEX record with its checksum.
+std::string hex_record(uint8_t type, uint16_t address, const std::vector<uint8_t>& data) {
+    char buf[16];
+    std::string r = ":";
+    unsigned sum = unsigned(data.size()) + (address >> 8) + (address & 0xFF) + type;
+    std::snprintf(buf, sizeof buf, "%02X%04X%02X", unsigned(data.size()), address, type);
+    r += buf;
+    for (uint8_t b : data) {
+        std::snprintf(buf, sizeof buf, "%02X", b);
+        r += buf;
+        sum += b;
+    }
+    std::snprintf(buf, sizeof buf, "%02X", (0x100 - (sum & 0xFF)) & 0xFF);
+    return r + buf;
+}
+
+// The lines of the application's HEX file (CR LF as avr-objcopy writes them, CR dropped here).
+std::vector<std::string> app_hex_lines() {
+    std::vector<std::string> lines;
+    std::ifstream f(APP_HEX);
+    for (std::string l; std::getline(f, l);) {
+        if (!l.empty() && l.back() == '\r') l.pop_back();
+        lines.push_back(l);
+    }
+    return lines;
+}
+
+void write_lines(const std::string& path, const std::vector<std::string>& lines) {
+    std::ofstream f(path);
+    for (const auto& l : lines) f << l << "\n";
+}
+
+double json_number(const std::string& path, const char* key) {
+    std::ifstream j(path);
+    return nlohmann::json::parse(j)[key].get<double>();
+}
 
 }  // namespace
 
@@ -48,12 +110,15 @@ TEST(PssimCli, UnknownPresetAndMalformedScenarioExit2) {
 }
 
 TEST(PssimCli, UnknownSetNameIsRefusedByTheFirmware) {
-    auto r = pssim(probe() + " --set nosuch=1 --duration 0.5");
+    const std::string sc = tmp("set.txt");
+    std::ofstream(sc) << "0.02 uart pwm 2 614\n";  // the probe's own command (fig12 is the application's)
+    auto r = pssim(probe() + " --scenario " + sc + " --set nosuch=1 --duration 0.5");
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.out.find("nosuch"), std::string::npos);
     EXPECT_NE(r.out.find("err unknown parameter"), std::string::npos) << r.out;
-    EXPECT_EQ(pssim(probe() + " --set kr=1 --set tv=0.11 --duration 0.3").status, 0);
-    EXPECT_EQ(pssim(probe() + " --set kr --duration 0.3").status, 2);
+    EXPECT_EQ(pssim(probe() + " --scenario " + sc + " --set kr=1 --set tv=0.11 --duration 0.3").status, 0);
+    EXPECT_EQ(pssim(probe() + " --scenario " + sc + " --set kr --duration 0.3").status, 2);
+    std::remove(sc.c_str());
 }
 
 TEST(PssimCli, WritesCsvJsonAndPlot) {
@@ -83,8 +148,226 @@ TEST(PssimCli, WritesCsvJsonAndPlot) {
 }
 
 TEST(PssimCli, BenchPrintsRates) {
-    const auto r = pssim(probe() + " --bench --duration 2");
+    const std::string sc = tmp("bench.txt");
+    std::ofstream(sc) << "0.02 uart pwm 2 614\n9.5 end\n";  // as simavr_harness/scenarios/bench-probe.txt
+    const auto r = pssim(probe() + " --scenario " + sc + " --bench --duration 2");
+    std::remove(sc.c_str());
     ASSERT_EQ(r.status, 0) << r.out;
     EXPECT_NE(r.out.find("simulated s per wall s"), std::string::npos);
     EXPECT_NE(r.out.find("overhead"), std::string::npos);
+}
+
+// Issue 12 item 11: an ELF for another machine crashed inside libsimavr's ELF reader (exit 139).
+TEST(PssimCli, ElfForAnotherMachineIsNotAnAvrImage) {
+    const auto r = pssim("--firmware /bin/ls --duration 0.1");
+    EXPECT_EQ(r.status, 2) << r.out;
+    EXPECT_TRUE(contains(r.out, "/bin/ls: not an AVR image")) << r.out;
+    const auto b = pssim("--firmware none --bootloader /bin/ls --duration 0.1");
+    EXPECT_EQ(b.status, 2) << b.out;
+    EXPECT_TRUE(contains(b.out, "not an AVR image")) << b.out;
+}
+
+// Issue 12 item 12: simavr's reader printed "invalid checksum", loaded the lines before it, and the AVR
+// crashed (exit 1, with a "1280 bytes free (SRAM 0x500..0x4ff used)" stack line).
+TEST(PssimCli, HexWithABadChecksumIsRefusedNamingTheLine) {
+    auto lines = app_hex_lines();
+    ASSERT_GT(lines.size(), 10u);
+    const std::string bad = tmp("badsum.hex");
+    std::string& l3 = lines[2];
+    const unsigned sum = unsigned(std::stoul(l3.substr(l3.size() - 2), nullptr, 16));
+    char fixed[3];
+    std::snprintf(fixed, sizeof fixed, "%02X", (sum + 1) & 0xFF);
+    l3.replace(l3.size() - 2, 2, fixed);
+    write_lines(bad, lines);
+    const auto r = pssim("--firmware " + bad + " --duration 0.2");
+    EXPECT_EQ(r.status, 2) << r.out;
+    EXPECT_TRUE(contains(r.out, bad + ":3: checksum")) << r.out;
+    EXPECT_FALSE(contains(r.out, "stack:")) << r.out;  // nothing ran
+    std::remove(bad.c_str());
+}
+
+TEST(PssimCli, HexRecordsAreValidatedBeforeAnythingRuns) {
+    const std::string f = tmp("rec.hex");
+    const auto lines = app_hex_lines();
+    auto refused = [&](std::vector<std::string> ls, const std::string& expect) {
+        write_lines(f, ls);
+        const auto r = pssim("--firmware " + f + " --duration 0.2");
+        EXPECT_EQ(r.status, 2) << expect << "\n" << r.out;
+        EXPECT_TRUE(contains(r.out, expect)) << r.out;
+    };
+    auto with = [&](size_t at, const std::string& line) {
+        auto ls = lines;
+        ls.insert(ls.begin() + long(at), line);
+        return ls;
+    };
+    refused(with(1, hex_record(0x07, 0, {1, 2})), f + ":2: unknown record type 0x7");
+    refused(with(1, hex_record(0x00, 0x3FFE, {1, 2, 3, 4})), f + ":2: data at 0x3FFE..0x4001 beyond the 16 KB flash");
+    refused(with(1, ":0200000012"), f + ":2: byte count 2 does not match");
+    refused(with(1, ":10000000ZZ"), f + ":2:");
+    refused(with(1, "garbage"), f + ":2: not an Intel HEX record");
+    auto no_eof = lines;
+    while (!no_eof.empty() && no_eof.back().substr(7, 2) != "01") no_eof.pop_back();
+    no_eof.pop_back();
+    refused(no_eof, "no end-of-file record");
+    // the unchanged file runs
+    write_lines(f, lines);
+    EXPECT_EQ(pssim("--firmware " + f + " --duration 0.2").status, 0);
+    std::remove(f.c_str());
+}
+
+// Issue 12 item 14: a --eeprom file of the wrong size was truncated or padded to 512 B at the end.
+TEST(PssimCli, EepromFileOfTheWrongSizeIsRefusedAndLeftByteForByte) {
+    std::mt19937 rng(12);
+    for (size_t size : {size_t(0), size_t(100), size_t(511), size_t(513), size_t(4096)}) {
+        const std::string f = tmp("ee.bin");
+        std::string bytes(size, '\0');
+        for (char& c : bytes) c = char(rng());
+        std::ofstream(f, std::ios::binary) << bytes;
+        const auto r = pssim(probe_run() + " --eeprom " + f + " --duration 0.2");
+        EXPECT_EQ(r.status, 2) << size << "\n" << r.out;
+        EXPECT_TRUE(contains(r.out, f + ": " + std::to_string(size) + " bytes")) << r.out;
+        EXPECT_TRUE(contains(r.out, "512")) << r.out;
+        EXPECT_EQ(slurp(f), bytes) << size;  // not a byte changed
+        std::remove(f.c_str());
+    }
+    const std::string dir = tmp("ee.dir");
+    ::mkdir(dir.c_str(), 0700);
+    EXPECT_EQ(pssim(probe_run() + " --eeprom " + dir + " --duration 0.2").status, 2);
+    ::rmdir(dir.c_str());
+    EXPECT_EQ(pssim(probe_run() + " --eeprom /nonexistent-dir/ee.bin --duration 0.2").status, 2);
+    // a missing file is still an erased EEPROM, created at the end; the right size is taken as it is
+    const std::string fresh = tmp("ee-new.bin");
+    std::remove(fresh.c_str());
+    ASSERT_EQ(pssim(probe_run() + " --eeprom " + fresh + " --duration 0.2").status, 0);
+    EXPECT_EQ(slurp(fresh).size(), 512u);
+    EXPECT_EQ(pssim(probe_run() + " --eeprom " + fresh + " --duration 0.2").status, 0);
+    std::remove(fresh.c_str());
+}
+
+// Issue 12 item 15: --duration -1, 0, nan were ignored.
+TEST(PssimCli, DurationMustBeAPositiveNumber) {
+    for (const char* d : {"-1", "0", "nan", "inf", "-inf", "1s", ""}) {
+        const auto r = pssim(probe() + " --duration '" + d + "'");
+        EXPECT_EQ(r.status, 2) << d << "\n" << r.out;
+        EXPECT_TRUE(contains(r.out, "--duration")) << r.out;
+    }
+    EXPECT_EQ(pssim(probe() + " --dt nan --duration 0.1").status, 2);
+    EXPECT_EQ(pssim(probe() + " --speed nan --duration 0.1").status, 2);
+}
+
+// Issue 12 item 15: --duration longer than the scenario stopped at the scenario's end (fig12 --duration
+// 200 ran 9.5 s).
+TEST(PssimCli, DurationRunsPastTheScenarioEnd) {
+    const std::string sc = tmp("short.txt"), json = tmp("short.json");
+    std::ofstream(sc) << "0.02 uart pwm 2 614\n0.5 end\n";
+    ASSERT_EQ(pssim(probe() + " --scenario " + sc + " --duration 3 --json " + json).status, 0);
+    EXPECT_NEAR(json_number(json, "end_s"), 3.0, 1e-6);
+    ASSERT_EQ(pssim(probe() + " --scenario " + sc + " --json " + json).status, 0);
+    EXPECT_NEAR(json_number(json, "end_s"), 0.5, 1e-6);  // without --duration: the scenario's end
+    ASSERT_EQ(pssim(probe() + " --scenario " + sc + " --duration 0.25 --json " + json).status, 0);
+    EXPECT_NEAR(json_number(json, "end_s"), 0.25, 1e-6);  // shorter: cut there
+    // the application's fig12 (end at 9.5 s) for 12 s
+    ASSERT_EQ(pssim("--scenario fig12 --duration 12 --json " + json).status, 0);
+    EXPECT_NEAR(json_number(json, "end_s"), 12.0, 1e-6);
+    std::remove(sc.c_str());
+    std::remove(json.c_str());
+}
+
+// Issue 12 item 15: first:nan,1 ran (nan -> 3.000, ripple -inf mV); fopdt:-1,2,3 was accepted; the
+// error for fopdt:1,2,0 named "first_order".
+TEST(PssimCli, PlantSpecsAreCheckedInTheUsersWords) {
+    auto refused = [](const std::string& spec, const std::string& expect) {
+        const auto r = pssim(probe_run() + " --plant " + spec + " --duration 0.1");
+        EXPECT_EQ(r.status, 2) << spec << "\n" << r.out;
+        EXPECT_TRUE(contains(r.out, "--plant " + spec + ": " + expect)) << r.out;
+        EXPECT_FALSE(contains(r.out, "first_order")) << r.out;
+    };
+    refused("first:nan,1", "'nan' is not a finite number");
+    refused("first:1,inf", "'inf' is not a finite number");
+    refused("fopdt:-1,2,3", "fopdt K = -1: the gain must be positive");
+    refused("fopdt:1,2,0", "fopdt T = 0: the time constant must be positive");
+    refused("fopdt:1,-2,3", "fopdt L = -2: the dead time must not be negative");
+    refused("second:1,0,0.5", "second wn = 0");
+    refused("second:1,2,-1", "second zeta = -1");
+    refused("first:1", "first takes 2 numbers: first:K,T");
+    refused("first:1,", "an empty number");
+    refused("rc:1", "rc takes no numbers");
+    refused("third:1,2", "unknown model 'third'");
+    EXPECT_EQ(pssim(probe_run() + " --plant fopdt:1,0.05,0.5 --duration 0.1").status, 0);
+}
+
+// Issue 12 item 15: a directory as --scenario ran as an empty scenario.
+TEST(PssimCli, DirectoryAsScenarioOrImageIsRefused) {
+    const std::string dir = tmp("scdir");
+    ::mkdir(dir.c_str(), 0700);
+    auto r = pssim(probe() + " --scenario " + dir);
+    EXPECT_EQ(r.status, 2) << r.out;
+    EXPECT_TRUE(contains(r.out, "--scenario " + dir + ": a directory")) << r.out;
+    r = pssim("--firmware " + dir);
+    EXPECT_EQ(r.status, 2) << r.out;
+    EXPECT_TRUE(contains(r.out, "--firmware " + dir + ": a directory")) << r.out;
+    ::rmdir(dir.c_str());
+}
+
+// Issue 12 item 13: `set w 9` answered `err out of range` still gave a step "0.000 -> 9.000" with a
+// -9000 mV steady-state error, exit 0.
+TEST(PssimCli, RefusedScenarioLinesAreReportedAndLeftOutOfTheMetrics) {
+    const std::string sc = tmp("refused.txt"), json = tmp("refused.json");
+    std::ofstream(sc) << "0.02 uart log on\n0.02 uart mode auto\n0.1 uart set w 9\n0.5 uart set w 2.5\n4.0 end\n";
+    const auto r = pssim("--scenario " + sc + " --json " + json);
+    EXPECT_EQ(r.status, 3) << r.out;
+    EXPECT_TRUE(contains(r.out, sc + ":3: the firmware refused 'set w 9': err out of range")) << r.out;
+    EXPECT_FALSE(contains(r.out, "-> 9.000")) << r.out;
+    std::ifstream j(json);
+    const auto m = nlohmann::json::parse(j);
+    ASSERT_EQ(m["steps"].size(), 1u);
+    EXPECT_DOUBLE_EQ(m["steps"][0]["t_s"].get<double>(), 0.5);
+    EXPECT_DOUBLE_EQ(m["steps"][0]["to_V"].get<double>(), 2.5);  // as the firmware took it: "ok w=2.500"
+    EXPECT_LT(std::fabs(m["steps"][0]["ss_error_mV"].get<double>()), 10.0);
+    ASSERT_EQ(m["refused"].size(), 1u);
+    EXPECT_EQ(m["refused"][0]["where"], sc + ":3");
+    EXPECT_EQ(m["refused"][0]["reply"], "err out of range");
+    // every line accepted: exit 0, nothing listed
+    std::ofstream(sc) << "0.02 uart log on\n0.02 uart mode auto\n0.1 uart set w 2\n1.0 end\n";
+    const auto ok = pssim("--scenario " + sc + " --json " + json);
+    EXPECT_EQ(ok.status, 0) << ok.out;
+    std::ifstream j2(json);
+    EXPECT_EQ(nlohmann::json::parse(j2)["refused"].size(), 0u);
+    std::remove(sc.c_str());
+    std::remove(json.c_str());
+}
+
+TEST(PssimCli, FusesOptionIsChecked) {
+    for (const char* f : {"E2,DD,FC", "E2,DD,FC,EF,00", "E2,DD,FC,1FF", "E2,DD,FC,", "x,y,z,w", ""}) {
+        const auto r = pssim(std::string("--firmware none --bootloader ") + BOOT_HEX + " --fuses '" + f + "' --duration 0.1");
+        EXPECT_EQ(r.status, 2) << f << "\n" << r.out;
+        EXPECT_TRUE(contains(r.out, "--fuses")) << r.out;
+    }
+}
+
+namespace {
+// avrdude -U lfuse:r:-:h ... against psboot in pssim --pty; avrdude's stdout (the four values).
+std::string avrdude_fuses(const std::string& part, const std::string& pssim_args) {
+    const std::string link = tmp("fuseboard");
+    const std::string script =
+        std::string(PSSIM_BIN) + " " + pssim_args + " --pty " + link + " --duration 60 >/dev/null 2>&1 & sim=$!; "
+        "for i in $(seq 100); do [ -e " + link + " ] && break; sleep 0.1; done; "
+        // avrdude never gives up on a dead pty (docs/simulation.md): under timeout
+        "timeout 40 avrdude -c arduino -p " + part + " -P " + link +
+        " -b 38400 -U lfuse:r:-:h -U hfuse:r:-:h -U efuse:r:-:h -U lock:r:-:h 2>/dev/null; rc=$?; "
+        "kill $sim; wait $sim; exit $rc";
+    std::ofstream(link + ".sh") << script << "\n";
+    const auto r = testsupport::run_command("bash " + link + ".sh", false);
+    std::remove((link + ".sh").c_str());
+    return r.status == 0 ? r.out : "avrdude exit " + std::to_string(r.status) + ": " + r.out;
+}
+}  // namespace
+
+// Issue 12 item 10: fuse reads through psboot returned flash bytes 0..3 (0x0c 0x03 0x6b 0x94 with the
+// application loaded). The documented fuses (docs/bootloader.md), and --fuses, come back now.
+TEST(PssimCli, AvrdudeReadsTheDocumentedFusesThroughPsboot) {
+    EXPECT_EQ(avrdude_fuses("m168", std::string("--bootloader ") + BOOT_HEX), "0xe2\n0xdd\n0xfc\n0xef\n");
+    EXPECT_EQ(avrdude_fuses("m88", std::string("--firmware none --mcu atmega88 --bootloader ") + BOOT_M88_HEX +
+                                       " --fuses 62,DF,F9,3F"),
+              "0x62\n0xdf\n0xf9\n0x3f\n");
 }
