@@ -30,10 +30,15 @@ namespace {
 constexpr uint16_t kMcusr = 0x54;
 constexpr uint16_t kSramStart = 0x100, kRamEnd = 0x4FF;
 constexpr uint16_t kSpl = 0x5D, kSph = 0x5E;
+constexpr uint16_t kSpmcsr = 0x57;
+constexpr uint8_t kBlbset = 0x08;
 
 // simavr's messages: warnings and errors to stderr (the default level hides them), chatter dropped.
-void logger(avr_t*, const int level, const char* format, va_list ap) {
+void logger(avr_t* avr, const int level, const char* format, va_list ap) {
     if (level > LOG_WARNING) return;
+    // simavr warns when SPMEN expires without an SPM; after BLBSET | SPMEN that is a fuse or lock read,
+    // which is how the hardware works (BLBSET is still set then: simavr clears SPMEN only)
+    if (avr && std::strstr(format, "SPM not received") && (avr->data[kSpmcsr] & kBlbset)) return;
     std::fputs("simavr: ", stderr);
     std::vfprintf(stderr, format, ap);
 }

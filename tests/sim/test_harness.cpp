@@ -17,9 +17,12 @@
 
 #include "psdesign/sampling_design.hpp"
 #include "pssim/board.hpp"
+#include "pssim/fuses.hpp"
+#include "pssim/ihex.hpp"
 #include "pssim/runner.hpp"
 #include "pssim/scenario.hpp"
 #include "pssim/vcd.hpp"
+#include "stk500_client.hpp"
 
 using namespace pssim;
 
@@ -392,4 +395,133 @@ TEST(Harness, RefusesImagesThatCannotBeRight) {
     EXPECT_THROW(Board(BoardOptions{PROBE_ELF, boot, "", false}), InputError);  // a bootloader at 0
     EXPECT_THROW(Board(BoardOptions{"", "", "", false}), InputError);           // nothing to run
     std::remove(boot.c_str());
+}
+
+namespace {
+// psboot alone on a board: the STK500 universal command that reads a fuse (avrdude's ISP bytes a, b).
+struct FuseBoard {
+    Board board;
+    stk::Client client{board};
+    explicit FuseBoard(BoardOptions o) : board(std::move(o)) {
+        board.start();
+        board.sim().run_for(0.01);
+    }
+    int read(uint8_t a, uint8_t b) {
+        std::vector<uint8_t> v;
+        if (!client.in_sync_ok({0x56, a, b, 0x00, 0x00, stk::kEop}, 1, &v)) return -1;
+        return v[0];
+    }
+    std::vector<int> fuses() { return {read(0x50, 0x00), read(0x58, 0x08), read(0x50, 0x08), read(0x58, 0x00)}; }
+};
+}  // namespace
+
+// Issue 12 item 10: simavr reads flash[Z] for an LPM after SPMCSR = BLBSET | SPMEN; psboot's fuse
+// reads answered flash bytes 0..3. Low, high, extended, lock as docs/bootloader.md burns them.
+TEST(Harness, FuseReadsThroughPsbootAnswerTheChipsFuses) {
+    FuseBoard m168(BoardOptions{"", BOOT_HEX, "", false, ""});
+    EXPECT_EQ(m168.board.sim().avr()->flash[0], 0xFF);  // erased: the old answer would be 0xFF
+    EXPECT_EQ(m168.fuses(), (std::vector<int>{0xE2, 0xDD, 0xFC, 0xEF}));
+    BoardOptions o{"", BOOT_M88_HEX, "", false, "atmega88"};
+    o.fuses = Fuses{0x62, 0xDF, 0xF9, 0x3F};
+    FuseBoard m88(o);
+    EXPECT_EQ(m88.fuses(), (std::vector<int>{0x62, 0xDF, 0xF9, 0x3F}));
+    // the substitution is for the LPM right after BLBSET only: flash reads of 0..3 stay flash
+    const std::string app = std::string(PROBE_ELF).substr(0, std::string(PROBE_ELF).size() - 3) + "hex";
+    FuseBoard with_app(BoardOptions{app, BOOT_M88_HEX, "", false, "atmega88"});
+    with_app.board.sim().external_reset();  // psboot listens for 1 s after an external reset
+    with_app.board.sim().run_for(0.01);
+    EXPECT_EQ(with_app.fuses(), (std::vector<int>{0xE2, 0xDD, 0xFC, 0xEF}));
+    std::vector<uint8_t> first;
+    ASSERT_TRUE(with_app.client.read('F', 0, 4, first));
+    const uint8_t* flash = with_app.board.sim().avr()->flash;
+    EXPECT_EQ(first, std::vector<uint8_t>(flash, flash + 4));
+    EXPECT_NE(first, (std::vector<uint8_t>{0xE2, 0xEF, 0xFC, 0xDD}));
+}
+
+TEST(Harness, FuseStringsAndDefaults) {
+    EXPECT_EQ(parse_fuses("E2,DD,FC,EF"), (Fuses{0xE2, 0xDD, 0xFC, 0xEF}));
+    EXPECT_EQ(parse_fuses("0x62,0xdf,f9,3F"), (Fuses{0x62, 0xDF, 0xF9, 0x3F}));
+    for (const char* bad : {"", "E2", "E2,DD,FC", "E2,DD,FC,", "E2,DD,FC,EF,00", "E2,DD,FC,100", "G2,DD,FC,EF", "0x,DD,FC,EF"})
+        EXPECT_THROW(parse_fuses(bad), InputError) << bad;
+    EXPECT_EQ(documented_fuses("atmega168"), (Fuses{0xE2, 0xDD, 0xFC, 0xEF}));
+    EXPECT_EQ(documented_fuses("atmega88"), documented_fuses("atmega168"));
+    EXPECT_EQ(fuse_byte_for_z(documented_fuses("atmega88"), 1), 0xEF);  // Z = 1: the lock bits
+    EXPECT_EQ(fuse_byte_for_z(documented_fuses("atmega88"), 4), -1);
+}
+
+namespace {
+std::string hex_error(const std::string& text) {
+    const std::string f = temp_path("ihex");
+    std::ofstream(f) << text;
+    std::string what = "no error";
+    try {
+        read_intel_hex(f, 8192);
+    } catch (const InputError& e) {
+        what = e.what();
+        what = what.substr(what.find(':') + 1);  // without the file name
+    }
+    std::remove(f.c_str());
+    return what;
+}
+}  // namespace
+
+// Issue 12 item 12: simavr's reader loads a file with a bad checksum (and stops at the record); the
+// harness's reader checks every record before anything is loaded.
+TEST(Harness, IntelHexRecordsAreValidated) {
+    const std::string eof = ":00000001FF\n";
+    EXPECT_EQ(hex_error(":0400000001020304F2\n" + eof), "no error");
+    EXPECT_EQ(hex_error(":0400000001020304F3\n" + eof), "1: checksum error (the record's bytes sum to 0x1, not 0)");
+    EXPECT_EQ(hex_error(":0400000001020304F2\r\n:00000001FF\r\n"), "no error");  // CR LF
+    EXPECT_EQ(hex_error(":0400000001020304F2\n:02000006000AEE\n" + eof), "2: unknown record type 0x6");
+    EXPECT_EQ(hex_error(":04000000010203F2\n" + eof), "1: byte count 4 does not match the record's 3 data bytes");
+    EXPECT_EQ(hex_error("04000000010203F2\n" + eof), "1: not an Intel HEX record (no ':')");
+    EXPECT_EQ(hex_error(":0400000001020304F2\n"), " no end-of-file record (a truncated file?)");
+    EXPECT_EQ(hex_error(":0400000001020304F2\n" + eof + ":0400000001020304F2\n"), "3: data after the end-of-file record");
+    EXPECT_EQ(hex_error(":0420000001020x04F2\n" + eof), "1: '0x' is not a hex byte");
+    EXPECT_EQ(hex_error(eof), " no flash data");
+    // 8 KB flash: the last byte is 0x1FFF; type 04 moves the address to 0x10000
+    EXPECT_EQ(hex_error(":021FFE000102DE\n" + eof), "no error");
+    EXPECT_EQ(hex_error(":041FFE0001020304D5\n" + eof), "1: data at 0x1FFE..0x2001 beyond the 8 KB flash");
+    EXPECT_EQ(hex_error(":020000040001F9\n:0400000001020304F2\n" + eof), "2: data at 0x10000..0x10003 beyond the 8 KB flash");
+    // avr-objcopy's EEPROM space (0x810000) is not flash: skipped; start-address records are accepted
+    EXPECT_EQ(hex_error(":02000004008179\n:0400000001020304F2\n:020000040000FA\n:0400000001020304F2\n:0400000300001C00DD\n" + eof),
+              "no error");
+    const std::string f = temp_path("ihex-ok");
+    std::ofstream(f) << ":0400000001020304F2\n:0400040005060708DE\n:02001000AABB89\n" << eof;
+    const auto chunks = read_intel_hex(f, 8192);
+    std::remove(f.c_str());
+    ASSERT_EQ(chunks.size(), 2u);  // contiguous records are merged
+    EXPECT_EQ(chunks[0].address, 0u);
+    EXPECT_EQ(chunks[0].data, (std::vector<uint8_t>{1, 2, 3, 4, 5, 6, 7, 8}));
+    EXPECT_EQ(chunks[1].address, 0x10u);
+}
+
+// Issue 12 item 13: a refused `set w` must not produce a step; item 15: run_scenario's duration runs
+// past the scenario's `end`.
+TEST(Harness, ScenarioRefusalsAreMatchedToTheirLines) {
+    Probe p;
+    const Scenario sc = parse_scenario_text(
+        "0.02 uart pwm 2 614\n0.02 uart set nosuch 1\n0.05 uart set w 3\n0.3 uart frobnicate\n0.5 end\n", "t.txt");
+    const RunResult r = run_scenario(p.board, sc, 1.5);
+    EXPECT_NEAR(r.end_s, 1.5, 1e-6);
+    ASSERT_EQ(r.refused.size(), 2u);
+    EXPECT_EQ(r.refused[0].where, "t.txt:2");
+    EXPECT_EQ(r.refused[0].command, "set nosuch 1");
+    EXPECT_EQ(r.refused[0].reply, "err unknown parameter");
+    EXPECT_EQ(r.refused[1].where, "t.txt:4");
+    EXPECT_EQ(r.refused[1].reply, "err unknown command");
+    ASSERT_EQ(r.steps.size(), 1u);  // the probe answers `set w 3` with ok
+    EXPECT_DOUBLE_EQ(r.steps[0].to_V, 3.0);
+    EXPECT_NE(metrics_table(r).find("t.txt:4: 'frobnicate' -> err unknown command"), std::string::npos) << metrics_table(r);
+}
+
+// A --eeprom file that is not 512 bytes is the user's, not ours: refused before the run, untouched.
+TEST(Harness, EepromFileOfTheWrongSizeIsRefused) {
+    const std::string f = temp_path("ee-short");
+    std::ofstream(f, std::ios::binary) << std::string(300, 'x');
+    Board b(BoardOptions{PROBE_ELF, "", f, false});
+    EXPECT_THROW(b.start(), InputError);
+    std::ifstream in(f, std::ios::binary);
+    EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), std::string(300, 'x'));
+    std::remove(f.c_str());
 }

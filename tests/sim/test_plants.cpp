@@ -81,3 +81,19 @@ TEST(LinearPlant, DeadTimeDelaysTheInputByL) {
         EXPECT_NEAR(p.output(t), 1.0 * (1 - std::exp(-(t - 9.0) / 100.0)), 1e-9) << t;
     EXPECT_NEAR(p.predict(300.0), p.output(300.0), 1e-12);
 }
+
+// Issue 12 item 15: first_order(NaN, 1) was accepted and every output was NaN (pssim printed
+// "nan -> 3.000", ripple "-inf mV"); NaN passes a plain "t <= 0" or "l < 0" test.
+TEST(LinearPlant, FactoriesRefuseNonFiniteParameters) {
+    const double nan = std::nan(""), inf = INFINITY;
+    EXPECT_THROW(LinearPlant::first_order(nan, 1.0), std::invalid_argument);
+    EXPECT_THROW(LinearPlant::first_order(inf, 1.0), std::invalid_argument);
+    EXPECT_THROW(LinearPlant::first_order(1.0, inf), std::invalid_argument);
+    EXPECT_THROW(LinearPlant::first_order(1.0, nan), std::invalid_argument);
+    EXPECT_THROW(LinearPlant::fopdt(1.0, nan, 1.0), std::invalid_argument);
+    EXPECT_THROW(LinearPlant::fopdt(1.0, inf, 1.0), std::invalid_argument);
+    EXPECT_THROW(LinearPlant::second_order(nan, 1.0, 0.5), std::invalid_argument);
+    EXPECT_THROW(LinearPlant::second_order(1.0, inf, 0.5), std::invalid_argument);
+    EXPECT_THROW(LinearPlant::second_order(1.0, 1.0, nan), std::invalid_argument);
+    EXPECT_NO_THROW(LinearPlant::fopdt(-1.0, 0.0, 1.0));  // a negative gain is a model; pssim's board refuses it
+}
