@@ -28,14 +28,15 @@ std::string tmp(const char* tag);
 
 // The probe image with a scenario of its own commands (the default fig12 speaks the application's
 // protocol: the probe refuses its lines, exit 3).
-std::string probe_run() {
+std::string probe_scenario() {
     static const std::string sc = [] {
         const std::string f = tmp("probe.txt");
         std::ofstream(f) << "0.02 uart pwm 2 614\n";
         return f;
     }();
-    return probe() + " --scenario " + sc;
+    return sc;
 }
+std::string probe_run() { return probe() + " --scenario " + probe_scenario(); }
 
 std::string tmp(const char* tag) { return "/tmp/pssim-cli-" + std::string(tag) + "-" + std::to_string(getpid()); }
 
@@ -370,4 +371,18 @@ TEST(PssimCli, AvrdudeReadsTheDocumentedFusesThroughPsboot) {
     EXPECT_EQ(avrdude_fuses("m88", std::string("--firmware none --mcu atmega88 --bootloader ") + BOOT_M88_HEX +
                                        " --fuses 62,DF,F9,3F"),
               "0x62\n0xdf\n0xf9\n0x3f\n");
+}
+
+// Issue 12 item 12's run printed "1280 bytes free (SRAM 0x500..0x4ff used)" for an AVR that stopped
+// before using any stack: a HEX image has no _end, and an untouched paint is no high-water mark.
+TEST(PssimCli, StackLineOfAHexImageSaysWhatIsKnown) {
+    const std::string f = tmp("cli-sleep.hex");
+    write_lines(f, {hex_record(0x00, 0, {0xF8, 0x94, 0x88, 0x95}), ":00000001FF"});  // cli; sleep
+    auto r = pssim("--firmware " + f + " --scenario " + probe_scenario() + " --duration 0.1");
+    EXPECT_EQ(r.status, 1) << r.out;  // cli; sleep stops simavr
+    EXPECT_TRUE(contains(r.out, "stack: SRAM never written by the stack")) << r.out;
+    r = pssim(std::string("--firmware ") + APP_HEX + " --duration 0.5");
+    EXPECT_EQ(r.status, 0) << r.out;
+    EXPECT_TRUE(contains(r.out, "free bytes unknown")) << r.out;
+    std::remove(f.c_str());
 }
