@@ -25,10 +25,13 @@ void Simulator::FuseReads::on_spmcsr_write(avr_t* avr, avr_io_addr_t addr, uint8
     if (self->chained_) self->chained_(avr, addr, v, self->chained_param_);
     else avr->data[addr] = v;
     if ((v & (kSpmen | kPgers | kPgwrt | kBlbset | kRwwsre)) != (kSpmen | kBlbset)) return;
-    // avr->cycle is the first cycle of the writing OUT (1 cycle) or STS (2 cycles, avr-libc's
-    // boot_lock_fuse_bits_get); the LPM may follow within three cycles of the end of that instruction.
+    // Inside the write avr->pc and avr->cycle are still those of the writing instruction: OUT takes one
+    // cycle, STS (avr-libc's boot_lock_fuse_bits_get) and ST two. The LPM may start up to three cycles
+    // after it ends (the datasheet's "within three CPU cycles", read generously).
+    const uint16_t op = uint16_t(avr->flash[avr->pc] | (avr->flash[avr->pc + 1] << 8));
+    const uint64_t length = (op & 0xF800) == 0xB800 ? 1 : 2;
     self->open_ = true;
-    self->last_start_ = avr->cycle + 2 + 3;
+    self->last_start_ = avr->cycle + length + 3;
     avr_cycle_timer_register(avr, 1, keep_stepping, self);
 }
 

@@ -525,3 +525,40 @@ TEST(Harness, EepromFileOfTheWrongSizeIsRefused) {
     EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), std::string(300, 'x'));
     std::remove(f.c_str());
 }
+
+// The fuse read window, instruction by instruction (a hand-assembled image): an LPM right after
+// SPMCSR = BLBSET | SPMEN reads a fuse byte, one four NOPs later reads flash again; OUT and STS, LPM
+// into r0 and LPM Rd, Z+ (Z still incremented).
+TEST(Harness, FuseReadWindowIsTheDatasheetsThreeCycles) {
+    const std::vector<uint16_t> words{
+        0xE009,          // ldi r16, BLBSET | SPMEN
+        0xE0E0, 0xE0F0,  // Z = 0
+        0xBF07,          // out SPMCSR, r16
+        0x9144,          // lpm r20, Z         -> low fuse
+        0xBF07,          // out SPMCSR, r16
+        0x0000, 0x0000, 0x0000, 0x0000,  // four cycles: BLBSET has expired
+        0x9154,          // lpm r21, Z         -> flash[0] (0x09, the ldi's low byte)
+        0xE0E1,          // Z = 1
+        0xBF07,          // out SPMCSR, r16
+        0x95C8,          // lpm                -> r0 = lock bits
+        0xE0E3,          // Z = 3
+        0x9300, 0x0057,  // sts SPMCSR, r16    (avr-libc's boot_lock_fuse_bits_get)
+        0x0000,          // nop
+        0x9165,          // lpm r22, Z+        -> high fuse, Z = 4
+        0x94F8, 0x9588,  // cli; sleep: simavr stops
+    };
+    std::vector<uint8_t> bytes;
+    for (uint16_t w : words) bytes.push_back(uint8_t(w)), bytes.push_back(uint8_t(w >> 8));
+    const std::string hex = temp_path("fuse-window.hex");
+    write_hex(hex, 0, bytes);
+    Simulator sim(8000000, "atmega88");
+    sim.load_application(hex);
+    sim.power_on();
+    EXPECT_FALSE(sim.run_for(0.001));  // ends in cli; sleep
+    EXPECT_EQ(sim.data(20), 0xE2);
+    EXPECT_EQ(sim.data(21), 0x09);
+    EXPECT_EQ(sim.data(0), 0xEF);
+    EXPECT_EQ(sim.data(22), 0xDD);
+    EXPECT_EQ(sim.data(30), 4);
+    std::remove(hex.c_str());
+}
