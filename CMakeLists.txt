@@ -15,6 +15,10 @@ set(PSC_ROOT ${CMAKE_SOURCE_DIR})
 set(FW_OUTPUT_DIR ${CMAKE_BINARY_DIR}/fw)
 
 include(ExternalProject)
+# psstamp fills in the image descriptor of the application images after they are linked
+# (bootloader/psstamp.cpp, docs/bootloader.md): a host tool, built first and handed to the AVR builds.
+add_executable(psstamp bootloader/psstamp.cpp)
+target_include_directories(psstamp PRIVATE bootloader)
 # ATmega88 images: the controller benchmark, the harness probe, the float canary, the size probe of the
 # application against the ATmega88 budget, and the bootloader for ATmega88 boards (psboot-atmega88).
 ExternalProject_Add(avr_images
@@ -23,6 +27,8 @@ ExternalProject_Add(avr_images
   CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${CMAKE_SOURCE_DIR}/cmake/avr-gcc.cmake
              -DFW_OUTPUT_DIR=${FW_OUTPUT_DIR}
              -DCMAKE_BUILD_TYPE=MinSizeRel
+             -DPSC_STAMP=$<TARGET_FILE:psstamp>
+  DEPENDS psstamp
   BUILD_ALWAYS ON
   INSTALL_COMMAND "")
 # The product images on the ATmega168 (docs/firmware.md, "Target device"): build/fw/pscontrol.elf/.hex,
@@ -35,6 +41,8 @@ ExternalProject_Add(avr_app_images
              -DFW_OUTPUT_DIR=${FW_OUTPUT_DIR}
              -DCMAKE_BUILD_TYPE=MinSizeRel
              -DAVR_MCU=${PSC_APP_MCU}
+             -DPSC_STAMP=$<TARGET_FILE:psstamp>
+  DEPENDS psstamp
   BUILD_ALWAYS ON
   INSTALL_COMMAND "")
 

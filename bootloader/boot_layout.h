@@ -7,6 +7,8 @@
 #define PSC_BOOT_LAYOUT_H
 #include <avr/io.h>
 
+#include "boot_descriptor.h"
+
 #ifndef PSC_BOOT_BYTES
 #define PSC_BOOT_BYTES 1024 /* BOOTSZ = 512 words */
 #endif
@@ -25,6 +27,11 @@
 #define BOOT_RECORD_MAGIC 0
 #define BOOT_RECORD_LENGTH 2
 #define BOOT_RECORD_CRC 4
+
+/* The application image descriptor (boot_descriptor.h): right after the interrupt vector table, at the
+ * same place in every image for the device (0x34 on the ATmega88, 0x68 on the ATmega168/328P). At the
+ * end of an upload psboot refuses to mark it valid if a descriptor is there and the flash disagrees. */
+#define BOOT_DESCRIPTOR_ADDR _VECTORS_SIZE
 
 /* The hand-over, in the first SRAM bytes (SRAM survives a reset; the application's .data starts after
  * BOOT_HANDOVER_BYTES, so none of its variables lands here): a marker word, then a cause byte.

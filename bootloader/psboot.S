@@ -1,6 +1,8 @@
 /* psboot: the pscontrol bootloader (docs/bootloader.md). An STK500v1 subset for stock `avrdude -c arduino`
  * in the 1 KB boot section, with an application validity record that Optiboot and urboot do not keep:
- * an interrupted upload never starts, a corrupted application is detected, any plain .hex works.
+ * an interrupted upload never starts, a corrupted application is detected, any plain .hex works, and
+ * an upload that disagrees with the image descriptor of a pscontrol image (truncated, holed, padded) is
+ * never marked valid.
  *
  * Assembler, because the C++ version with the same behaviour was 1.1 KB (avr-g++ 5.4 -Os, every option
  * tried): it did not fit the 512-word boot section. The structure is the C++ one: a table gives each
@@ -17,7 +19,7 @@
  *   Y (r29:r28) the byte address from the last load-address   r13:r12 end of the flash written so far
  *   r15:r14 CRC   r11:r10 CRC from the record   r21:r20 record magic for write_record
  *   r2 reset flags from MCUSR   r3 the cause to report   r4 listen?   r5 watchdog setting for listening
- *   r16, r24, r25, r0, X, Z: scratch */
+ *   r16, r17 (after a command's arguments are used), r24, r25, r0, X, Z: scratch */
 #include <avr/io.h>
 
 #include "boot_layout.h"
@@ -339,7 +341,13 @@ program_eeprom:               /* address + length <= E2END + 1 */
     brne 1f
     sbrs r19, UPLOADING
     rjmp 2f
-    rcall crc_of_flash         /* the upload is whole: record its length and CRC */
+    rcall image_matches        /* a pscontrol image that disagrees with its descriptor: the record */
+    breq 4f                    /* stays "in progress", we stay, and avrdude hears FAILED */
+    clr r19
+    clr r12
+    clr r13
+    rjmp failed
+4:  rcall crc_of_flash         /* the upload is whole: record its length and CRC */
     ldi r20, lo8(BOOT_RECORD_VALID)
     ldi r21, hi8(BOOT_RECORD_VALID)
     rcall write_record
@@ -488,19 +496,23 @@ write_record:
     rjmp program_page
 
 /* r15:r14 = CRC-16/CCITT-FALSE (polynomial 0x1021 from 0xFFFF) of the flash [0, r13:r12), bit by bit:
- * about 0.1 s for the whole application area at 8 MHz. */
+ * about 0.1 s for the whole application area at 8 MHz. crc_from_0: of [0, r25:r24); crc_to: continue
+ * r15:r14 over [Z, r25:r24) (nothing if Z is already there or past it). Clobbers r16, r17, Z. */
 crc_of_flash:
+    movw r24, r12
+crc_from_0:
     clr r30
     clr r31
     ldi r16, 0xFF
     mov r14, r16
     mov r15, r16
-1:  cp r30, r12
-    cpc r31, r13
-    breq 4f
+crc_to:
+1:  cp r30, r24
+    cpc r31, r25
+    brsh 4f
     lpm r16, Z+
     eor r15, r16
-    ldi r25, 8
+    ldi r17, 8
 2:  lsl r14
     rol r15
     brcc 3f
@@ -508,10 +520,61 @@ crc_of_flash:
     eor r14, r16
     ldi r16, 0x10
     eor r15, r16
-3:  dec r25
+3:  dec r17
     brne 2b
     rjmp 1b
 4:  ret
+
+/* At the end of an upload (r13:r12 the end of the flash written): Z flag set if it may be marked valid.
+ * Without the descriptor magic at BOOT_DESCRIPTOR_ADDR (a student's own program, or none written) it
+ * may, as before. With it, only if the flash is the image the build described (boot_descriptor.h):
+ *   the end written >= its length    (a truncated .hex ends earlier),
+ *   all bytes written after it 0xFF  (avrdude fills the last page with 0xFF; a padded .hex does not),
+ *   and the CRC of [0, length) without the CRC field matches (a page avrdude skipped, a hole in the
+ *   .hex, keeps whatever the flash held there).
+ * Clobbers r10, r11, r14..r17, r24..r27, Z. */
+image_matches:
+    ldi r30, lo8(BOOT_DESCRIPTOR_ADDR)
+    ldi r31, hi8(BOOT_DESCRIPTOR_ADDR)
+    lpm r24, Z+
+    cpi r24, BOOT_DESCRIPTOR_MAGIC & 0xFF
+    brne 9f
+    lpm r24, Z+
+    cpi r24, (BOOT_DESCRIPTOR_MAGIC >> 8) & 0xFF
+    brne 9f
+    lpm r24, Z+
+    cpi r24, (BOOT_DESCRIPTOR_MAGIC >> 16) & 0xFF
+    brne 9f
+    lpm r24, Z+
+    cpi r24, (BOOT_DESCRIPTOR_MAGIC >> 24) & 0xFF
+    brne 9f
+    lpm r26, Z+                /* X = length */
+    lpm r27, Z+
+    lpm r10, Z+                /* r11:r10 = its CRC */
+    lpm r11, Z
+    cp r12, r26
+    cpc r13, r27
+    brlo 8f                    /* truncated */
+    movw r30, r26
+1:  cp r30, r12
+    cpc r31, r13
+    brsh 2f
+    lpm r16, Z+
+    cpi r16, 0xFF
+    breq 1b
+8:  clz                        /* padded, or truncated: refused */
+    ret
+2:  ldi r24, lo8(BOOT_DESCRIPTOR_ADDR + BOOT_DESCRIPTOR_CRC)
+    ldi r25, hi8(BOOT_DESCRIPTOR_ADDR + BOOT_DESCRIPTOR_CRC)
+    rcall crc_from_0
+    adiw r30, 2                /* the CRC field is not part of its CRC */
+    movw r24, r26
+    rcall crc_to
+    cp r14, r10
+    cpc r15, r11
+    ret
+9:  sez                        /* no descriptor: today's rule */
+    ret
 
 /* Z flag clear (r24 != 0) if the application may start: an erased record and a programmed first word
  * (ISP), or a VALID record whose length and CRC match the flash. Clobbers r10..r15, r16, r24, r25, Z. */

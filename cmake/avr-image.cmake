@@ -1,5 +1,6 @@
 # psc_avr_image(<target>): turn an AVR executable into build/fw/<name>.elf/.hex/.map plus an avr-size
-# report, and fail the build if the image links any soft-float routine (integer arithmetic only).
+# report, and fail the build if the image links any soft-float routine (integer arithmetic only). Call it
+# after psc_app_limits() for an application (its descriptor is stamped here).
 function(psc_avr_image target)
   get_target_property(_name ${target} OUTPUT_NAME)
   if(NOT _name)
@@ -9,7 +10,19 @@ function(psc_avr_image target)
   set_target_properties(${target} PROPERTIES OUTPUT_NAME ${_name} SUFFIX ".elf"
                         RUNTIME_OUTPUT_DIRECTORY ${_dir})
   target_link_options(${target} PRIVATE "-Wl,-Map=${_dir}/${_name}.map")
+  # An application with an image descriptor (psc_app_limits): psstamp writes its length and CRC into the
+  # ELF before the .hex is made from it, so both carry them. A new psstamp relinks (and restamps).
+  set(_stamp "")
+  get_target_property(_descriptor ${target} PSC_IMAGE_DESCRIPTOR)
+  if(_descriptor)
+    if(NOT PSC_STAMP)
+      message(FATAL_ERROR "${target} has an image descriptor but PSC_STAMP is not set: configure the top-level project")
+    endif()
+    set(_stamp COMMAND ${PSC_STAMP} ${_dir}/${_name}.elf)
+    set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${PSC_STAMP})
+  endif()
   add_custom_command(TARGET ${target} POST_BUILD
+    ${_stamp}
     COMMAND ${AVR_OBJCOPY} -O ihex --set-start=0 -R .eeprom -R .fuse -R .lock -R .signature ${_dir}/${_name}.elf ${_dir}/${_name}.hex
     COMMAND ${CMAKE_COMMAND} -DELF=${_dir}/${_name}.elf -DNM=${AVR_NM} -DSIZE=${AVR_SIZE}
             -DMCU=${AVR_MCU} -DREPORT=${_dir}/${_name}.size.txt
