@@ -1,4 +1,4 @@
-/* The image descriptor of a pscontrol application (boot_descriptor.h, docs/bootloader.md). Linked into
+/* The image descriptor of a pscontrol application (boot_format.h, docs/bootloader.md). Linked into
  * every application image by psc_app_limits() (avr/CMakeLists.txt); psstamp fills in length and CRC
  * after linking.
  *
@@ -22,7 +22,7 @@ psc_image_descriptor:
     .word 0                    /* crc: stamped */
     .size psc_image_descriptor, . - psc_image_descriptor
 #if BOOT_DESCRIPTOR_LENGTH != 4 || BOOT_DESCRIPTOR_CRC != 6
-#error "boot_descriptor.h's offsets disagree with the words above"
+#error "boot_format.h's offsets disagree with the words above"
 #endif
     .if . - psc_image_descriptor - BOOT_DESCRIPTOR_BYTES
     .error "the descriptor is not BOOT_DESCRIPTOR_BYTES long"

@@ -1,13 +1,14 @@
 /* The one description of the boot section, the application's validity record and the hand-over between
  * the application and the bootloader (psboot). Plain preprocessor definitions, so that the bootloader
  * (assembler) and the application (C++, through boot_layout.hpp) read the same numbers. They follow from
- * avr-libc's device header (FLASHEND, SPM_PAGESIZE, RAMSTART) and PSC_BOOT_BYTES, which CMake passes;
+ * avr-libc's device header (FLASHEND, SPM_PAGESIZE, RAMSTART, _VECTORS_SIZE) and PSC_BOOT_BYTES, which
+ * CMake passes; the device-independent words of the record and the image descriptor are in boot_format.h.
  * docs/bootloader.md draws the map. */
 #ifndef PSC_BOOT_LAYOUT_H
 #define PSC_BOOT_LAYOUT_H
 #include <avr/io.h>
 
-#include "boot_descriptor.h"
+#include "boot_format.h"
 
 #ifndef PSC_BOOT_BYTES
 #define PSC_BOOT_BYTES 1024 /* BOOTSZ = 512 words */
@@ -17,18 +18,9 @@
 #define BOOT_RECORD_ADDR (BOOT_START - SPM_PAGESIZE) /* the validity record's page */
 #define BOOT_APP_LIMIT BOOT_RECORD_ADDR              /* the application: [0, BOOT_APP_LIMIT) */
 
-/* The validity record at BOOT_RECORD_ADDR: three words, magic, length, crc (the rest of the page 0xFF).
- *   magic 0xFFFF (erased): no upload ever ran -> the application is valid if its first word is
- *                          programmed (ISP, or preloaded together with the bootloader)
- *   IN_PROGRESS:           an upload started and did not finish -> never start the application
- *   VALID:                 an upload finished: `length` bytes from 0 with CRC-16/CCITT-FALSE `crc` */
-#define BOOT_RECORD_VALID 0xC0DE
-#define BOOT_RECORD_IN_PROGRESS 0x0B5E
-#define BOOT_RECORD_MAGIC 0
-#define BOOT_RECORD_LENGTH 2
-#define BOOT_RECORD_CRC 4
+/* The validity record's words: boot_format.h. */
 
-/* The application image descriptor (boot_descriptor.h): right after the interrupt vector table, at the
+/* The application image descriptor (boot_format.h): right after the interrupt vector table, at the
  * same place in every image for the device (0x34 on the ATmega88, 0x68 on the ATmega168/328P). At the
  * end of an upload psboot refuses to mark it valid if a descriptor is there and the flash disagrees. */
 #define BOOT_DESCRIPTOR_ADDR _VECTORS_SIZE

@@ -527,7 +527,7 @@ crc_to:
 
 /* At the end of an upload (r13:r12 the end of the flash written): Z flag set if it may be marked valid.
  * Without the descriptor magic at BOOT_DESCRIPTOR_ADDR (a student's own program, or none written) it
- * may, as before. With it, only if the flash is the image the build described (boot_descriptor.h):
+ * may, as before. With it, only if the flash is the image the build described (boot_format.h):
  *   the end written >= its length    (a truncated .hex ends earlier),
  *   all bytes written after it 0xFF  (avrdude fills the last page with 0xFF; a padded .hex does not),
  *   and the CRC of [0, length) without the CRC field matches (a page avrdude skipped, a hole in the

@@ -1,4 +1,4 @@
-// psstamp: fills in the image descriptor of a linked pscontrol application (boot_descriptor.h,
+// psstamp: fills in the image descriptor of a linked pscontrol application (boot_format.h,
 // docs/bootloader.md) in the ELF itself, so that the .hex made from it afterwards (cmake/avr-image.cmake),
 // the ELF that pssim and the tests load, and what avrdude uploads all carry the same length and CRC.
 // A host program (C++17, no python on a fresh Debian 12): the top-level build makes it and hands it to
@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "boot_descriptor.h"
+#include "boot_format.h"
 
 namespace {
 
@@ -129,7 +129,7 @@ Image load(const std::string& path) {
     return img;
 }
 
-// CRC-16/CCITT-FALSE of [0, length) without the two CRC bytes (boot_descriptor.h)
+// CRC-16/CCITT-FALSE of [0, length) without the two CRC bytes (boot_format.h)
 uint16_t image_crc(const Image& img) {
     const uint32_t c = img.descriptor + BOOT_DESCRIPTOR_CRC;
     const uint16_t head = crc16_ccitt_false(0xFFFF, img.bytes.data(), c);

@@ -1,14 +1,22 @@
 # Harness tests: plants against closed forms; the harness with the probe image in simavr; the CLI.
 add_executable(sim_tests test_plants.cpp test_harness.cpp test_pssim_cli.cpp test_bootloader.cpp)
 target_link_libraries(sim_tests PRIVATE pssim GTest::gtest_main)
-target_include_directories(sim_tests PRIVATE ../support)
+target_include_directories(sim_tests PRIVATE ../support ${CMAKE_SOURCE_DIR}/bootloader)  # boot_format.h
 target_compile_definitions(sim_tests PRIVATE PROBE_ELF="${FW_OUTPUT_DIR}/harness_probe.elf"
+                                             PROBE_HEX="${FW_OUTPUT_DIR}/harness_probe.hex"
                                              PSSIM_BIN="$<TARGET_FILE:pssim_cli>"
                                              BOOT_M88_HEX="${FW_OUTPUT_DIR}/psboot-atmega88.hex"
                                              BOOT_HEX="${FW_OUTPUT_DIR}/psboot.hex"
-                                             APP_HEX="${FW_OUTPUT_DIR}/pscontrol.hex")
+                                             APP_HEX="${FW_OUTPUT_DIR}/pscontrol.hex"
+                                             APP_TEST_HEX="${FW_OUTPUT_DIR}/pscontrol_test.hex")
 add_dependencies(sim_tests avr_images avr_app_images pssim_cli)
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 30)
+
+# The application images' ELF files carry their stamped descriptor (psstamp recomputes it); the .hex
+# files are checked by Bootloader.ImagesCarryAStampedDescriptor.
+add_test(NAME psstamp_check_application_images
+  COMMAND sh -c "$0 --check $1 && $0 --check $2" $<TARGET_FILE:psstamp> ${FW_OUTPUT_DIR}/pscontrol.elf
+          ${FW_OUTPUT_DIR}/pscontrol_test.elf)
 
 # A real client on the pseudo-terminal: socat talks to pssim --pty.
 find_program(SOCAT socat REQUIRED)
@@ -18,7 +26,7 @@ set_tests_properties(pty_roundtrip_with_socat PROPERTIES TIMEOUT 60)
 
 # The real avrdude (Debian's) against psboot in pssim over the pty, in real time (tests/sim/avrdude_upload.sh).
 find_program(AVRDUDE avrdude REQUIRED)
-foreach(_case fresh running interrupted bootsection)
+foreach(_case fresh running interrupted bootsection truncated holed)
   add_test(NAME avrdude_upload_${_case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/avrdude_upload.sh ${_case} $<TARGET_FILE:pssim_cli>
             ${FW_OUTPUT_DIR}/psboot.hex ${FW_OUTPUT_DIR}/pscontrol.hex)

@@ -7,6 +7,9 @@
 #   interrupted avrdude killed mid-upload: the bootloader stays, a second upload succeeds and starts
 #   bootsection a HEX with bytes in the boot section: refused, the bootloader intact afterwards
 #   atmega88    -p m88 with psboot-atmega88 (BOOT_HEX and APP_HEX for that device)
+#   truncated   `head -400 APP_HEX` (no EOF record): written and verified by avrdude, refused by psboot at
+#               the end (its descriptor), which stays listening; the whole image afterwards starts
+#   holed       APP_HEX without the records of one 128-byte page: avrdude skips that page, psboot refuses
 set -euo pipefail
 case_=$1 pssim=$2 boot=$3 app=$4
 work=$(mktemp -d)
@@ -44,6 +47,25 @@ hex_line() {  # an Intel HEX data record: hex_line ADDRESS BYTE... (hex)
     local sum=$(( $# + 0x${addr:0:2} + 0x${addr:2:2} )) data=""
     for b in "$@"; do sum=$(( sum + 0x$b )); data+=$b; done
     printf ':%02X%s00%s%02X\n' $# "$addr" "$data" $(( (256 - sum % 256) % 256 ))
+}
+# psboot answers: avrdude reads the signature (after app_running said no application runs, so that this
+# is not the application resetting into the bootloader)
+bootloader_answers() { avrdude_ 2>&1 | grep -q "device signature = 0x1e9406"; }
+# An upload that psboot must refuse at its end: avrdude writes and verifies it (its exit status is 0:
+# it ignores the answer to leaving programming mode) and prints psboot's FAILED; the board stays in
+# psboot; the whole image afterwards is accepted and starts.
+refused_upload() {  # $1: the .hex
+    avrdude_ -U flash:w:"$1":i || true
+    grep -q "bytes of flash verified" "$work/avrdude.log" || { echo "FAIL: not written and verified"; exit 1; }
+    grep -q "response=0x11" "$work/avrdude.log" || { echo "FAIL: psboot did not refuse it (no FAILED at the end)"; exit 1; }
+    sleep 2
+    if app_running; then echo "FAIL: an application started"; exit 1; fi
+    bootloader_answers || { echo "FAIL: the bootloader does not answer"; tail -c 600 "$work/sim.log"; exit 1; }
+    : >"$work/avrdude.log"
+    avrdude_ -U flash:w:"$app":i
+    grep -q "bytes of flash verified" "$work/avrdude.log" || { echo "FAIL: the whole image not verified"; exit 1; }
+    if grep -q "response=0x11" "$work/avrdude.log"; then echo "FAIL: the whole image was refused"; exit 1; fi
+    wait_app 5
 }
 ask() {  # one command line to the application, its reply lines on stdout
     (sleep 0.2; printf '%s\n' "$1"; sleep "${2:-0.5}") | timeout 10 socat - "$link",raw,echo=0 | tr -d '\r'
@@ -113,6 +135,19 @@ atmega88)
     timeout 60 avrdude -c arduino -p m88 -P "$link" -b 38400 -U flash:w:"$app":i 2>&1 | tee "$work/avrdude.log" | tail -3
     grep -q "device signature = 0x1e930a" "$work/avrdude.log" || { echo "FAIL: signature"; exit 1; }
     grep -q "bytes of flash verified" "$work/avrdude.log" || { echo "FAIL: not verified"; exit 1; }
+    ;;
+truncated)
+    start_sim none
+    head -400 "$app" >"$work/truncated.hex"
+    refused_upload "$work/truncated.hex"
+    ;;
+holed)
+    start_sim none
+    # without the data records of the page at 0x1900 (records of 16 bytes from 0: eight of them)
+    # (four upper-case hex digits compare as strings; no extended-address records below 64 KB)
+    awk '!(substr($0, 8, 2) == "00" && substr($0, 4, 4) >= "1900" && substr($0, 4, 4) < "1980")' "$app" >"$work/holed.hex"
+    [ $(( $(wc -l <"$app") - $(wc -l <"$work/holed.hex") )) -eq 8 ] || { echo "FAIL: the hole is not 8 records"; exit 1; }
+    refused_upload "$work/holed.hex"
     ;;
 *) echo "unknown case $case_"; exit 2 ;;
 esac

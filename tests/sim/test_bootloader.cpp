@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 #include <simavr/sim_avr.h>
 
+#include <algorithm>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "boot_format.h"
 #include "pssim/board.hpp"
 #include "stk500_client.hpp"
 
@@ -309,4 +311,201 @@ TEST(Bootloader, PowerCutAtTheFirstPageOfASecondUploadNeverStartsAPartialApplica
     b.cut_power();
     EXPECT_FALSE(b.app_starts_within(3.0));
     EXPECT_TRUE(b.resident());
+}
+
+// ---- The image descriptor (boot_format.h): an upload that is not the image the build described ----
+
+namespace {
+
+// BOOT_DESCRIPTOR_ADDR = avr-libc's _VECTORS_SIZE: 26 vectors of 4 bytes (ATmega168), of 2 (ATmega88).
+// ImagesCarryAStampedDescriptor checks the ATmega168 number against the built image.
+constexpr uint32_t kDescriptor168 = 26 * 4, kDescriptor88 = 26 * 2;
+
+uint16_t crc16(uint16_t crc, const uint8_t* p, size_t n) {  // CRC-16/CCITT-FALSE, written out again here
+    for (size_t i = 0; i < n; ++i)
+        for (int b = 7; b >= 0; --b) {
+            const bool top = ((crc >> 15) ^ (p[i] >> b)) & 1;
+            crc = uint16_t(crc << 1);
+            if (top) crc ^= 0x1021;
+        }
+    return crc;
+}
+uint16_t word(const std::vector<uint8_t>& v, uint32_t at) { return uint16_t(v[at] | v[at + 1] << 8); }
+// The descriptor's CRC: [0, length) without its own two bytes
+uint16_t descriptor_crc(const std::vector<uint8_t>& image, uint32_t descriptor) {
+    const uint32_t c = descriptor + BOOT_DESCRIPTOR_CRC;
+    return crc16(crc16(0xFFFF, image.data(), c), image.data() + c + 2, image.size() - c - 2);
+}
+
+// What `head -400 pscontrol.hex` keeps: 400 data records of 16 bytes from address 0, no EOF record.
+std::vector<uint8_t> head_400(std::vector<uint8_t> image) {
+    image.resize(400 * 16);
+    return image;
+}
+
+// The record's magic word after an upload (ProductBoard: the page under the boot section)
+uint16_t record_magic(ProductBoard& b) { return word(b.flash(b.board.sim().boot_address() - kPage, 2), 0); }
+
+// Uploads like avrdude: sync, pages (all but `skip`), verify what was written, leave. The result of
+// leave: psboot answers FAILED when it refuses to mark the upload valid.
+bool upload_leave(ProductBoard& b, const std::vector<uint8_t>& image, int32_t skip = -1) {
+    EXPECT_TRUE(b.client.begin());
+    for (uint32_t a = 0; a < image.size(); a += kPage) {
+        if (int32_t(a) == skip) continue;
+        const uint16_t n = uint16_t(std::min<size_t>(kPage, image.size() - a));
+        EXPECT_TRUE(b.client.program_page('F', a, image.data() + a, n));
+        std::vector<uint8_t> back;
+        EXPECT_TRUE(b.client.read('F', a, n, back));
+        EXPECT_TRUE(std::equal(back.begin(), back.end(), image.begin() + a));  // avrdude's verify passes
+    }
+    return b.client.end();
+}
+
+}  // namespace
+
+TEST(Bootloader, ImagesCarryAStampedDescriptor) {
+    // the .hex that avrdude uploads (made from the ELF after psstamp) carries the stamped values
+    for (const char* hex : {APP_HEX, APP_TEST_HEX}) {
+        const auto image = stk::read_hex(hex);
+        ASSERT_GT(image.size(), kDescriptor168 + BOOT_DESCRIPTOR_BYTES) << hex;
+        EXPECT_EQ(word(image, kDescriptor168) | uint32_t(word(image, kDescriptor168 + 2)) << 16,
+                  uint32_t(BOOT_DESCRIPTOR_MAGIC)) << hex;
+        EXPECT_EQ(word(image, kDescriptor168 + BOOT_DESCRIPTOR_LENGTH), image.size()) << hex;
+        EXPECT_EQ(word(image, kDescriptor168 + BOOT_DESCRIPTOR_CRC), descriptor_crc(image, kDescriptor168)) << hex;
+    }
+}
+
+TEST(Bootloader, ATruncatedImageStaysInTheBootloader) {
+    // Issue 12, item 9: `head -400 pscontrol.hex` wrote and verified, was recorded valid, and the
+    // half-written application was started.
+    ProductBoard b("");
+    const auto part = head_400(stk::read_hex(APP_HEX));
+    EXPECT_FALSE(upload_leave(b, part));
+    EXPECT_EQ(record_magic(b), BOOT_RECORD_IN_PROGRESS);
+    EXPECT_TRUE(b.resident());  // listening at once, not started
+    b.board.power_cycle();
+    EXPECT_FALSE(b.app_starts_within(3.0));
+    EXPECT_TRUE(b.resident());
+    // the whole image afterwards is accepted and starts
+    EXPECT_TRUE(upload_leave(b, stk::read_hex(APP_HEX)));
+    EXPECT_EQ(record_magic(b), BOOT_RECORD_VALID);
+    EXPECT_TRUE(b.app_starts_within(0.2));
+}
+
+TEST(Bootloader, ATruncatedImageOverAnOlderApplicationStaysInTheBootloader) {
+    // the flash after the cut still holds the old application's tail: a mix that must not start
+    ProductBoard b(APP_HEX);
+    ASSERT_TRUE(b.app_starts_within(1.5));
+    std::vector<uint8_t> newer = stk::read_hex(APP_TEST_HEX);  // a different build, its own descriptor
+    b.ask("boot");
+    b.board.sim().run_for(0.2);
+    EXPECT_FALSE(upload_leave(b, head_400(newer)));
+    EXPECT_TRUE(b.resident());
+    b.board.power_cycle();
+    EXPECT_FALSE(b.app_starts_within(3.0));
+}
+
+TEST(Bootloader, APaddedImageStaysInTheBootloader) {
+    const auto image = stk::read_hex(APP_HEX);
+    ASSERT_LT(image.size() % kPage + 40, kPage);  // the first padding stays inside the last page
+    for (size_t pad : {size_t(40), size_t(300)}) {
+        ProductBoard b("");
+        auto padded = image;
+        padded.resize(image.size() + pad, 0x00);  // e.g. objcopy --pad-to (gap fill 0)
+        EXPECT_FALSE(upload_leave(b, padded)) << pad;
+        EXPECT_TRUE(b.resident()) << pad;
+        b.board.power_cycle();
+        EXPECT_FALSE(b.app_starts_within(3.0)) << pad;
+    }
+    // 0xFF after the image is what erased flash holds (and what avrdude fills a last page with): accepted
+    ProductBoard b("");
+    auto erased = image;
+    erased.resize(image.size() + 300, 0xFF);
+    EXPECT_TRUE(upload_leave(b, erased));
+    EXPECT_TRUE(b.app_starts_within(0.2));
+}
+
+TEST(Bootloader, AnImageWithAPageMissingStaysInTheBootloader) {
+    // a hole in the .hex: avrdude skips the page, the flash keeps what it held (erased here)
+    ProductBoard b("");
+    const auto image = stk::read_hex(APP_HEX);
+    const int32_t hole = 50 * kPage;
+    EXPECT_FALSE(upload_leave(b, image, hole));
+    EXPECT_EQ(record_magic(b), BOOT_RECORD_IN_PROGRESS);
+    EXPECT_TRUE(b.resident());
+    b.board.power_cycle();
+    EXPECT_FALSE(b.app_starts_within(3.0));
+}
+
+TEST(Bootloader, AnImageWithAPageMissingOverAnotherApplicationStaysInTheBootloader) {
+    // the skipped page keeps the other application's bytes there
+    ProductBoard b(APP_TEST_HEX);
+    const auto image = stk::read_hex(APP_HEX), other = stk::read_hex(APP_TEST_HEX);
+    const uint32_t hole = 50 * kPage;
+    ASSERT_FALSE(std::equal(image.begin() + hole, image.begin() + hole + kPage, other.begin() + hole));
+    ASSERT_TRUE(b.app_starts_within(1.5));
+    b.ask("boot");
+    b.board.sim().run_for(0.2);
+    EXPECT_FALSE(upload_leave(b, image, int32_t(hole)));
+    EXPECT_TRUE(b.resident());
+    b.board.power_cycle();
+    EXPECT_FALSE(b.app_starts_within(3.0));
+}
+
+TEST(Bootloader, AForeignApplicationWithoutADescriptorStillRuns) {
+    // a student's own program: no magic at the descriptor address, today's rule (CRC of what was written)
+    ProductBoard b("");
+    auto foreign = stk::read_hex(APP_HEX);
+    std::fill(foreign.begin() + kDescriptor168, foreign.begin() + kDescriptor168 + BOOT_DESCRIPTOR_BYTES, 0xFF);
+    foreign.resize(foreign.size() + 40, 0x00);  // and a length no descriptor would accept
+    EXPECT_TRUE(upload_leave(b, foreign));
+    EXPECT_EQ(record_magic(b), BOOT_RECORD_VALID);
+    EXPECT_TRUE(b.app_starts_within(0.2));
+    b.board.power_cycle();
+    EXPECT_TRUE(b.app_starts_within(1.5));
+}
+
+TEST(Bootloader, ATMEGA88ChecksItsDescriptorAndRunsAForeignProgram) {
+    // The descriptor's place and psboot's check follow the device (here 0x34, 64-byte pages). A made-up
+    // image with a descriptor: truncated and holed refused, whole accepted. Then the harness probe, a
+    // program without one, uploads and runs.
+    constexpr uint16_t page = 64;
+    std::vector<uint8_t> image(1000);
+    for (size_t i = 0; i < image.size(); ++i) image[i] = uint8_t(i * 13 + 7);
+    const uint32_t d = kDescriptor88;
+    const uint32_t magic = BOOT_DESCRIPTOR_MAGIC;
+    for (int i = 0; i < 4; ++i) image[d + i] = uint8_t(magic >> (8 * i));
+    image[d + BOOT_DESCRIPTOR_LENGTH] = uint8_t(image.size());
+    image[d + BOOT_DESCRIPTOR_LENGTH + 1] = uint8_t(image.size() >> 8);
+    const uint16_t crc = descriptor_crc(image, d);
+    image[d + BOOT_DESCRIPTOR_CRC] = uint8_t(crc);
+    image[d + BOOT_DESCRIPTOR_CRC + 1] = uint8_t(crc >> 8);
+
+    BootBoard b;
+    stk::Client client(b.board);
+    const uint32_t record = b.board.sim().boot_address() - page;
+    auto upload = [&](const std::vector<uint8_t>& img, int32_t skip) {
+        EXPECT_TRUE(client.begin());
+        for (uint32_t a = 0; a < img.size(); a += page) {
+            if (int32_t(a) == skip) continue;
+            EXPECT_TRUE(client.program_page('F', a, img.data() + a, uint16_t(std::min<size_t>(page, img.size() - a))));
+        }
+        return client.end();
+    };
+    EXPECT_FALSE(upload(image, 5 * page));  // first: later uploads would fill the hole
+    EXPECT_EQ(word(b.flash(record, 2), 0), BOOT_RECORD_IN_PROGRESS);
+    EXPECT_FALSE(upload(std::vector<uint8_t>(image.begin(), image.begin() + 600), -1));
+    EXPECT_EQ(word(b.flash(record, 2), 0), BOOT_RECORD_IN_PROGRESS);
+    EXPECT_TRUE(upload(image, -1));
+    EXPECT_EQ(word(b.flash(record, 2), 0), BOOT_RECORD_VALID);
+
+    BootBoard p;  // fresh
+    stk::Client probe_client(p.board);
+    const auto probe = stk::read_hex(PROBE_HEX);
+    ASSERT_TRUE(probe_client.begin());
+    ASSERT_TRUE(probe_client.write_flash(probe, page));
+    p.rx.clear();
+    ASSERT_TRUE(probe_client.end());
+    p.board.sim().run_for(0.2);
+    EXPECT_NE(std::string(p.rx.begin(), p.rx.end()).find("boot mcusr="), std::string::npos);
 }
