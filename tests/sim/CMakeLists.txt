@@ -18,6 +18,14 @@ add_test(NAME psstamp_check_application_images
   COMMAND sh -c "$0 --check $1 && $0 --check $2" $<TARGET_FILE:psstamp> ${FW_OUTPUT_DIR}/pscontrol.elf
           ${FW_OUTPUT_DIR}/pscontrol_test.elf)
 
+# ... and psstamp's check sees a changed byte, and stamping again repairs it (the byte at file offset 0x400
+# lies in .text, which starts at offset 0x94)
+add_test(NAME psstamp_check_sees_a_changed_byte
+  COMMAND sh -c "set -e; t=$(mktemp); trap 'rm -f $t' EXIT; cp $1 $t
+                 printf '\\125' | dd of=$t bs=1 seek=1024 conv=notrunc 2>/dev/null
+                 if $0 --check $t; then echo 'FAIL: not seen'; exit 1; fi
+                 $0 $t; $0 --check $t" $<TARGET_FILE:psstamp> ${FW_OUTPUT_DIR}/pscontrol.elf)
+
 # A real client on the pseudo-terminal: socat talks to pssim --pty.
 find_program(SOCAT socat REQUIRED)
 add_test(NAME pty_roundtrip_with_socat
