@@ -17,7 +17,7 @@
  *   r18 command    r19 state (bit 0 programming mode, bit 1 upload running)
  *   r22:r23 length of a read/program command (r23 high)     r17 its memory type ('F' or 'E')
  *   Y (r29:r28) the byte address from the last load-address   r13:r12 end of the flash written so far
- *   r15:r14 CRC   r11:r10 CRC from the record   r21:r20 record magic for write_record
+ *   r15:r14 CRC   r11:r10 CRC from the record or the image descriptor   r21:r20 record magic for write_record
  *   r2 reset flags from MCUSR   r3 the cause to report   r4 listen?   r5 watchdog setting for listening
  *   r16, r17 (after a command's arguments are used), r24, r25, r0, X, Z: scratch */
 #include <avr/io.h>
@@ -562,8 +562,7 @@ image_matches:
     lpm r16, Z+
     cpi r16, 0xFF
     breq 1b
-8:  clz                        /* padded, or truncated: refused */
-    ret
+8:  ret                        /* padded, or truncated: refused (Z is clear after either branch) */
 2:  ldi r24, lo8(BOOT_DESCRIPTOR_ADDR + BOOT_DESCRIPTOR_CRC)
     ldi r25, hi8(BOOT_DESCRIPTOR_ADDR + BOOT_DESCRIPTOR_CRC)
     rcall crc_from_0
