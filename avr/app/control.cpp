@@ -1,129 +1,118 @@
 #include "control.hpp"
 
-#include "../drivers/uart.hpp"
 #include "event_log.hpp"
 #include "sampler.hpp"
 #include "text.hpp"
 
-#include <avr/pgmspace.h>
-
 using namespace pscontrol;
 
 namespace {
-Controller g_ctl;
-ParamSet g_params;
-uint16_t g_log_every, g_log_count, g_log_dropped;
-uint32_t g_last_sat_event_ms;  // saturation events are logged at most every kSatEventMs
-uint32_t g_uptime_ms;
-constexpr uint32_t kSatEventMs = 10000;  // EEPROM wear: <= 8640 ring writes a day
-ControlStatus g_last;
+constexpr uint16_t kSatEventMs = 10000;  // EEPROM wear: <= 8640 ring writes a day
 
-// The sampler, the mode and the manual output follow the set; the law only when it changed.
-const char* apply(ParamSet p, bool law_changed) {
-    if (law_changed) {
-        const Status s = g_ctl.configure(param_algorithm(p), controller_params(p));
-        if (s != Status::ok) return status_text(s);
-    }
-    sampler_configure(uint16_t(p.get(ParamId::tv)),
-                      p.get(ParamId::wsrc) == int32_t(SetpointSource::potentiometer));
+// One struct behind one pointer: the fields are reached by displacement (LDD/STD), not 4-byte LDS/STS.
+// What a sample needs is worked out when the set changes, not every sample (no 32-bit division there).
+struct Control {
+    Controller ctl;
+    ParamSet params;
+    int16_t w;          // the UART setpoint in counts
+    bool pot;           // the setpoint comes from the potentiometer
+    uint16_t delay_ms;  // eps * T_v, rounded
+    uint16_t tv_ms;
+    uint16_t quiet_ms;  // since the last saturation event, counting up to kSatEventMs
+    Sample last;
+    bool fresh;         // `last` not taken yet
+} g_c;
+
+__attribute__((noinline)) int16_t counts_of(ParamId id) { return mv_to_counts(g_c.params.get(id)); }
+
+// The law of a set, configured only if it is valid: nullptr, else the reason (in flash).
+const char* configure(const ParamSet& p) {
+    const Status s = g_c.ctl.configure(param_algorithm(p), controller_params(p));
+    return s == Status::ok ? nullptr : status_text(s);
+}
+
+// The sampler, the setpoint, the mode and the manual output follow the set in force.
+void apply() {
+    Control& c = g_c;
+    ParamSet& p = c.params;
+    c.tv_ms = uint16_t(p.get(ParamId::tv));
+    c.pot = p.get(ParamId::wsrc) == int32_t(SetpointSource::potentiometer);
+    sampler_configure(c.tv_ms, c.pot);
+    c.delay_ms = uint16_t((uint32_t(p.get(ParamId::eps)) * c.tv_ms + 500) / 1000);
+    c.w = counts_of(ParamId::w);
     const Mode mode = p.get(ParamId::mode) ? Mode::automatic : Mode::manual;
-    const bool to_manual = mode == Mode::manual && g_ctl.mode() != Mode::manual;
-    g_ctl.set_mode(mode);
+    const bool to_manual = mode == Mode::manual && c.ctl.mode() != Mode::manual;
+    c.ctl.set_mode(mode);
     if (to_manual)  // bumpless: the manual output starts where automatic left it
-        p.set(ParamId::m, counts_to_mv(g_ctl.manual_output()));
+        p.set(ParamId::m, counts_to_mv(c.ctl.manual_output()));
     else
-        g_ctl.set_manual_output(mv_to_counts(p.get(ParamId::m)));
-    g_params = p;
-    return nullptr;
+        c.ctl.set_manual_output(counts_of(ParamId::m));
 }
 
-bool is_law(ParamId id) {
-    return id == ParamId::algo || id == ParamId::kr || id == ParamId::ti || id == ParamId::td || id == ParamId::tv;
-}
-
-void data_line(const Sample& s, int16_t w, int16_t u) {
-    // n, w, y, m, e in mV, mode, saturation: label:value pairs (Arduino Serial Plotter, <= 8)
-    const int16_t w_mv = int16_t(counts_to_mv(w)), y_mv = int16_t(counts_to_mv(s.y));
-    line_begin();
-    line_P(PSTR("n:"));
-    line_u(s.n);
-    line_P(PSTR(",w:"));
-    line_u(uint16_t(w_mv));
-    line_P(PSTR(",y:"));
-    line_u(uint16_t(y_mv));
-    line_P(PSTR(",m:"));
-    line_u(counts_to_mv(u));
-    line_P(PSTR(",e:"));
-    line_i(w_mv - y_mv);
-    line_P(PSTR(",mode:"));
-    line_c(g_ctl.mode() == Mode::automatic ? '1' : '0');
-    line_P(PSTR(",sat:"));
-    line_i(g_ctl.saturation());
-    // never delays control: written whole or not at all (the shell reads a command only when a
-    // whole reply fits, so replies are not starved)
-    if (!line_send()) ++g_log_dropped;
-}
+bool is_law(ParamId id) { return id <= ParamId::tv && id != ParamId::mode; }  // algo kr ti td tv
+static_assert(uint8_t(ParamId::algo) == 0 && uint8_t(ParamId::mode) == 1 && uint8_t(ParamId::tv) == 5,
+              "is_law() relies on the parameter order");
 }  // namespace
 
 void control_init(const ParamSet& p) {
-    g_last_sat_event_ms = g_uptime_ms - kSatEventMs;  // the first one is logged
-    g_ctl.set_limits(0, 1024);
-    if (apply(p, true)) {  // a stored set the law refuses (cannot happen for a valid record): defaults
-        ParamSet d;
-        default_params(d);
-        apply(d, true);
+    Control& c = g_c;
+    c.quiet_ms = kSatEventMs;  // the first one is logged
+    c.ctl.set_limits(0, 1024);
+    if (control_replace(p)) {  // a stored set the law refuses (cannot happen for a valid record): defaults
+        default_params(c.params);
+        configure(c.params);
+        apply();
     }
-    g_ctl.reset(g_ctl.mode() == Mode::manual ? mv_to_counts(g_params.get(ParamId::m)) : 0);
+    c.ctl.reset(c.ctl.mode() == Mode::manual ? counts_of(ParamId::m) : 0);
 }
 
-const ParamSet& control_params() { return g_params; }
+const ParamSet& control_params() { return g_c.params; }
 
 const char* control_set(ParamId id, int32_t raw) {
-    ParamSet p = g_params;
-    p.set(id, raw);
-    const char* err = apply(p, is_law(id));
-    if (err) return err;
+    if (is_law(id)) {
+        ParamSet p = g_c.params;
+        p.set(id, raw);
+        if (const char* err = configure(p)) return err;
+    }
+    g_c.params.set(id, raw);
+    apply();
     if (id == ParamId::mode) event(raw ? EventKind::mode_auto : EventKind::mode_manual);
     else event(EventKind::param_changed, uint8_t(id));
     return nullptr;
 }
 
-const char* control_replace(const ParamSet& p) { return apply(p, true); }
-
-void control_set_log_every(uint16_t n) {
-    g_log_every = n;
-    g_log_count = 0;
+const char* control_replace(const ParamSet& p) {
+    if (const char* err = configure(p)) return err;
+    g_c.params = p;
+    apply();
+    return nullptr;
 }
 
 void control_service() {
-    Sample s;
-    if (!sampler_take(s)) return;
-    events_note_sample(s.n);
-    const int16_t w = g_params.get(ParamId::wsrc) == int32_t(SetpointSource::potentiometer)
-                          ? int16_t(s.pot)
-                          : mv_to_counts(g_params.get(ParamId::w));
-    const int8_t sat_before = g_ctl.saturation();
-    const int16_t u = g_ctl.update(w, int16_t(s.y));
-    const uint32_t delay = (uint32_t(g_params.get(ParamId::eps)) * uint32_t(g_params.get(ParamId::tv)) + 500) / 1000;
-    sampler_apply(uint16_t(u), s.at_ms, uint16_t(delay));
-    const int8_t sat = g_ctl.saturation();
-    g_uptime_ms += uint32_t(g_params.get(ParamId::tv));
+    Control& c = g_c;
+    Reading r;
+    if (!sampler_take(r)) return;
+    events_note_sample(r.n);
+    const int16_t w = c.pot ? int16_t(r.pot) : c.w;
+    const int8_t sat_before = c.ctl.saturation();
+    const int16_t u = c.ctl.update(w, int16_t(r.y));
+    sampler_apply(uint16_t(u), r.at_ms, c.delay_ms);
+    const int8_t sat = c.ctl.saturation();
     // Saturation can come and go every sample in a badly tuned loop: log it at most every 10 s so the
     // EEPROM ring is not worn out (a cell lasts 100 000 writes).
-    if (sat != sat_before && g_uptime_ms - g_last_sat_event_ms >= kSatEventMs) {
-        g_last_sat_event_ms = g_uptime_ms;
+    if (c.quiet_ms < kSatEventMs) c.quiet_ms = uint16_t(c.quiet_ms + c.tv_ms);  // T_v <= 10 s: no overflow
+    if (sat != sat_before && c.quiet_ms >= kSatEventMs) {
+        c.quiet_ms = 0;
         event(sat > 0 ? EventKind::sat_high : sat < 0 ? EventKind::sat_low : EventKind::sat_left);
     }
-    g_last = {s.n, w, int16_t(s.y), u, sat, g_ctl.mode(), g_log_dropped};
-    if (g_log_every && ++g_log_count >= g_log_every) {
-        g_log_count = 0;
-        data_line(s, w, u);
-    }
+    c.last = {r.n, w, int16_t(r.y), u, sat, c.ctl.mode() == Mode::automatic};
+    c.fresh = true;
 }
 
-ControlStatus control_status() {
-    ControlStatus c = g_last;
-    c.mode = g_ctl.mode();
-    c.log_dropped = g_log_dropped;
-    return c;
+bool control_take_sample(Sample& s) {
+    Control& c = g_c;
+    if (!c.fresh) return false;
+    c.fresh = false;
+    s = c.last;
+    return true;
 }

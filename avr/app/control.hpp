@@ -1,5 +1,6 @@
 // The control task (main-loop context): the parameter set in force, the controller, the per-sample
-// work (control update, output scheduling, saturation events, data lines).
+// work (control update, output scheduling, saturation events). It formats no text: the shell turns the
+// steps it takes with control_take_sample() into data lines and `status`.
 #pragma once
 #include <stdint.h>
 
@@ -13,13 +14,13 @@ const char* control_set(pscontrol::ParamId id, int32_t raw);
 // Replaces the whole set (load, defaults); the same result convention.
 const char* control_replace(const pscontrol::ParamSet& p);
 void control_service();  // call every main-loop pass
-void control_set_log_every(uint16_t n);  // 0 = off
 
-struct ControlStatus {
-    uint32_t n;
-    int16_t w, y, u;  // counts
-    int8_t sat;
-    pscontrol::Mode mode;
-    uint16_t log_dropped;
+// One control step, as the data line shows it (docs/protocol.md) in counts of 5 V / 1024.
+struct Sample {
+    uint32_t n;       // sample index since boot
+    int16_t w, y, u;  // setpoint, plant, output
+    int8_t sat;       // output saturation: -1 low, 0 none, +1 high
+    bool automatic;   // mode
 };
-ControlStatus control_status();
+// True once per control step (a step not taken before the next one is replaced by it), with that step.
+bool control_take_sample(Sample& s);

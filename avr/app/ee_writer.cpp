@@ -9,8 +9,6 @@ uint8_t g_n, g_pos;
 bool g_active;
 }  // namespace
 
-bool ee_idle() { return !g_active; }
-
 bool ee_begin(uint16_t address, const uint8_t* bytes, uint8_t n) {
     if (g_active) return false;
     g_src = bytes;

@@ -4,7 +4,6 @@
 #pragma once
 #include <stdint.h>
 
-bool ee_idle();
 bool ee_begin(uint16_t address, const uint8_t* bytes, uint8_t n);  // false if a job is running
 bool ee_service();  // true when the running job has just finished
 void ee_read(uint16_t address, uint8_t* bytes, uint8_t n);

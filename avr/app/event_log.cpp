@@ -5,67 +5,67 @@
 using namespace pscontrol;
 
 namespace {
-constexpr uint8_t kQueue = 6;
-Event g_queue[kQueue];
-uint8_t g_head, g_count;
-uint16_t g_next_seq, g_lost;
-uint8_t g_entry[kEventEntrySize];  // the entry being written
-bool g_writing;
-uint8_t g_list_index, g_list_left;
-uint32_t g_sample;
+constexpr uint8_t kQueue = 7;  // the entry being written included
 
-uint16_t slot_address(uint16_t seq) { return kEventRingAddress + (seq % kEventRingEntries) * kEventEntrySize; }
+// One struct behind one pointer: the fields are reached by displacement (LDD/STD), not 4-byte LDS/STS.
+struct EventLog {
+    // The events not persisted yet, already in their EEPROM form, oldest at `head`. While `writing`,
+    // the writer copies queue[head] into the ring; it leaves the queue when that write has finished.
+    uint8_t queue[kQueue][kEventEntrySize];
+    uint8_t head, count;
+    bool writing;
+    uint16_t next_seq, lost;
+    uint32_t sample;
+    uint8_t list_index, list_left;
+} g_log;
+
+uint16_t ring_address(uint8_t i) { return kEventRingAddress + i * kEventEntrySize; }
+uint8_t ring_index(const uint8_t* entry) { return entry[0] % kEventRingEntries; }  // seq % 32
 
 bool read_entry(uint8_t i, Event& e) {
     uint8_t b[kEventEntrySize];
-    ee_read(kEventRingAddress + i * kEventEntrySize, b, kEventEntrySize);
+    ee_read(ring_address(i), b, kEventEntrySize);
     return decode_event(b, e);
 }
 }  // namespace
 
 void events_init() {
+    EventLog& l = g_log;
     bool any = false;
-    uint16_t newest = 0;
     for (uint8_t i = 0; i < kEventRingEntries; ++i) {
         Event e;
         if (!read_entry(i, e)) continue;
-        if (!any || int16_t(e.seq - newest) > 0) newest = e.seq;
+        if (!any || int16_t(e.seq - l.next_seq) >= 0) l.next_seq = uint16_t(e.seq + 1);
         any = true;
     }
-    g_next_seq = any ? uint16_t(newest + 1) : 0;
 }
 
 void event(EventKind kind, uint8_t arg) {
-    if (g_count == kQueue) {
-        ++g_lost;
+    EventLog& l = g_log;
+    if (l.count == kQueue) {
+        ++l.lost;
         return;
     }
-    Event& e = g_queue[(g_head + g_count) % kQueue];
-    e.seq = g_next_seq++;
-    e.sample = g_sample;
-    e.kind = kind;
-    e.arg = arg;
-    ++g_count;
+    uint8_t k = uint8_t(l.head + l.count++);
+    if (k >= kQueue) k -= kQueue;
+    encode_event({l.next_seq++, kind, arg, l.sample}, l.queue[k]);
 }
 
 void events_service() {
-    if (g_writing) {
-        if (ee_service()) g_writing = false;
+    EventLog& l = g_log;
+    if (!l.writing) {
+        if (l.count) l.writing = ee_begin(ring_address(ring_index(l.queue[l.head])), l.queue[l.head], kEventEntrySize);
         return;
     }
-    if (!g_count || !ee_idle()) return;
-    const Event& e = g_queue[g_head];
-    encode_event(e, g_entry);
-    if (ee_begin(slot_address(e.seq), g_entry, kEventEntrySize)) {
-        g_writing = true;
-        g_head = uint8_t((g_head + 1) % kQueue);
-        --g_count;
-    }
+    if (!ee_service()) return;
+    l.writing = false;
+    if (++l.head == kQueue) l.head = 0;
+    --l.count;
 }
 
-void events_note_sample(uint32_t n) { g_sample = n; }
+void events_note_sample(uint32_t n) { g_log.sample = n; }
 
-uint16_t events_lost() { return g_lost; }
+uint16_t events_lost() { return g_log.lost; }
 
 uint8_t events_count() {
     uint8_t n = 0;
@@ -74,28 +74,28 @@ uint8_t events_count() {
     return n;
 }
 
-// The listing: the EEPROM ring from its oldest slot, then the entry being written, then the queue (the
-// events not persisted yet), so a just-logged event is listed too.
+// The listing: the EEPROM ring from its oldest slot (less the one being written), then the queue (the
+// events not persisted yet, the one being written first), so a just-logged event is listed too.
 void events_list_begin() {
-    g_list_index = uint8_t(g_next_seq % kEventRingEntries);
-    g_list_left = uint8_t(kEventRingEntries + 1 + kQueue);
+    EventLog& l = g_log;
+    l.list_index = uint8_t(l.next_seq % kEventRingEntries);
+    l.list_left = uint8_t(kEventRingEntries + kQueue);
 }
 
 bool events_list_next(Event& e) {
-    const uint16_t writing = g_writing ? uint16_t(g_entry[0] | (g_entry[1] << 8)) : 0xFFFF;
-    while (g_list_left) {
-        const uint8_t left = --g_list_left;
-        if (left > kQueue) {  // the ring
-            const uint8_t i = g_list_index;
-            g_list_index = uint8_t((g_list_index + 1) % kEventRingEntries);
-            if (read_entry(i, e) && !(g_writing && i == writing % kEventRingEntries)) return true;
-        } else if (left == kQueue) {  // in flight
-            if (g_writing && decode_event(g_entry, e)) return true;
+    EventLog& l = g_log;
+    while (l.list_left) {
+        const uint8_t left = --l.list_left;
+        if (left >= kQueue) {  // the ring
+            const uint8_t i = l.list_index;
+            l.list_index = uint8_t((i + 1) % kEventRingEntries);
+            if (!(l.writing && i == ring_index(l.queue[l.head])) && read_entry(i, e)) return true;
         } else {  // queued, oldest first
             const uint8_t k = uint8_t(kQueue - 1 - left);
-            if (k < g_count) {
-                e = g_queue[(g_head + k) % kQueue];
-                return true;
+            if (k < l.count) {
+                uint8_t q = uint8_t(l.head + k);
+                if (q >= kQueue) q -= kQueue;
+                return decode_event(l.queue[q], e);
             }
         }
     }

@@ -33,23 +33,18 @@ void log_reset_cause() {
     if (f & BOOT_UPLOADED) event(EventKind::upgraded);
 }
 
-// The stored parameters, or the documented defaults (with an event saying why).
+// The stored parameters, or the documented defaults (with an event saying why). A slot that is neither
+// valid nor blank (a torn save, an older layout, garbage) is reported even when the other one loads.
 ParamSet boot_params() {
     ParamSet p;
     StoreState st;
-    if (store_load(p, st)) {
-        if (st.slot[0] != RecordStatus::ok && st.slot[0] != RecordStatus::blank)
-            event(EventKind::eeprom_corrupt, 1);
-        if (st.slot[1] != RecordStatus::ok && st.slot[1] != RecordStatus::blank)
-            event(EventKind::eeprom_corrupt, 2);
-        return p;
-    }
-    default_params(p);
-    const bool blank = st.slot[0] == RecordStatus::blank && st.slot[1] == RecordStatus::blank;
-    if (blank)
-        event(EventKind::eeprom_blank);
-    else
-        event(EventKind::eeprom_corrupt, uint8_t((st.slot[0] != RecordStatus::blank) | (st.slot[1] != RecordStatus::blank) << 1));
+    const bool loaded = store_load(p, st);
+    uint8_t bad = 0;
+    for (uint8_t i = 0; i < 2; ++i)
+        if (st.slot[i] != RecordStatus::ok && st.slot[i] != RecordStatus::blank) bad |= uint8_t(1 << i);
+    if (bad) event(EventKind::eeprom_corrupt, bad);
+    else if (!loaded) event(EventKind::eeprom_blank);
+    if (!loaded) default_params(p);
     return p;
 }
 
@@ -66,12 +61,14 @@ int main() {
     tick_init();
     wdt_enable(WDTO_250MS);
     sei();
-    uart_write_P(PSTR("ok pscontrol " PSCONTROL_VERSION " ready\r\n"));
+    line_begin();  // the shell's line builder: no second string writer linked for one line
+    line_P(PSTR("ok pscontrol " PSCONTROL_VERSION " ready"));
+    line_send();
     set_sleep_mode(SLEEP_MODE_IDLE);
     for (;;) {
         wdt_reset();
-        shell_service();
         control_service();
+        shell_service();  // after control: a new step's data line goes out in the same pass
         events_service();
         // Idle until the next interrupt (tick, ADC, UART); the tick wakes us at least every millisecond.
         cli();

@@ -53,23 +53,25 @@ void sampler_configure(uint16_t tv_ms, bool read_pot) {
     }
 }
 
-bool sampler_take(Sample& s) {
+// The main loop's calls run with interrupts on (ATOMIC_FORCEON: no SREG to save); sampler_configure
+// also runs before they are first enabled.
+bool sampler_take(Reading& r) {
     bool got = false;
-    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+    ATOMIC_BLOCK(ATOMIC_FORCEON) {  // interrupts off for a few cycles only when there is nothing new
         if (g_ready) {
-            s.n = ++s_taken;
-            s.at_ms = g_sample_ms;
-            s.y = g_y;
-            s.pot = g_pot;
-            g_ready = false;
             got = true;
+            r.at_ms = g_sample_ms;
+            r.y = g_y;
+            r.pot = g_pot;
+            g_ready = false;
         }
     }
+    if (got) r.n = ++s_taken;
     return got;
 }
 
 void sampler_apply(uint16_t counts, uint16_t at_ms, uint16_t delay_ms) {
-    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+    ATOMIC_BLOCK(ATOMIC_FORCEON) {
         const uint16_t elapsed = uint16_t(g_ms - at_ms);
         if (delay_ms <= elapsed) {
             g_apply_in = 0;
@@ -83,6 +85,6 @@ void sampler_apply(uint16_t counts, uint16_t at_ms, uint16_t delay_ms) {
 
 uint16_t sampler_overruns() {
     uint16_t v;
-    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) { v = g_overruns; }
+    ATOMIC_BLOCK(ATOMIC_FORCEON) { v = g_overruns; }
     return v;
 }

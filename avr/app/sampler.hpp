@@ -6,7 +6,7 @@
 #pragma once
 #include <stdint.h>
 
-struct Sample {
+struct Reading {
     uint32_t n;         // sample index since boot (samples the main loop took; see sampler_overruns)
     uint16_t at_ms;     // tick of the sampling instant (wraps; only differences are used)
     uint16_t y;         // ADC code of the plant
@@ -14,7 +14,7 @@ struct Sample {
 };
 
 void sampler_configure(uint16_t tv_ms, bool read_pot);  // takes effect at the next sample
-bool sampler_take(Sample& s);                           // true once per new sample
+bool sampler_take(Reading& r);                          // true once per new sample
 // Applies `counts` delay_ms after the sample taken at `at_ms` (delay 0: now).
 void sampler_apply(uint16_t counts, uint16_t at_ms, uint16_t delay_ms);
 uint16_t sampler_overruns();  // samples the main loop did not take before the next one

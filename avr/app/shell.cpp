@@ -23,6 +23,8 @@ constexpr uint8_t kInputMax = 64;
 char g_in[kInputMax + 1];
 uint8_t g_len;
 bool g_overlong, g_bad_char, g_listing;
+Sample g_last;  // the latest control step (status)
+uint16_t g_log_every, g_log_count, g_log_dropped;
 
 // Commands, in the order of the switch in run(); "\0"-separated in flash.
 enum Cmd : uint8_t { c_get, c_set, c_mode, c_status, c_save, c_load, c_defaults, c_events, c_log, c_version,
@@ -81,10 +83,33 @@ void set_param(const char* name, const char* value) {
     line_send();
 }
 
+void data_line(const Sample& s) {
+    // n, w, y, m, e in mV, mode, saturation: label:value pairs (Arduino Serial Plotter, <= 8)
+    const int16_t w_mv = int16_t(counts_to_mv(s.w)), y_mv = int16_t(counts_to_mv(s.y));
+    line_begin();
+    line_P(PSTR("n:"));
+    line_u(s.n);
+    line_P(PSTR(",w:"));
+    line_u(uint16_t(w_mv));
+    line_P(PSTR(",y:"));
+    line_u(uint16_t(y_mv));
+    line_P(PSTR(",m:"));
+    line_u(counts_to_mv(s.u));
+    line_P(PSTR(",e:"));
+    line_i(w_mv - y_mv);
+    line_P(PSTR(",mode:"));
+    line_c(s.automatic ? '1' : '0');
+    line_P(PSTR(",sat:"));
+    line_i(s.sat);
+    // never delays control: written whole or not at all (a command is read only when a whole reply
+    // fits, so replies are not starved)
+    if (!line_send()) ++g_log_dropped;
+}
+
 void status() {
     // at most 108 characters: "ok mode=manual w=5000 y=5000 m=5000 sat=-1 n=4294967295
     // drop=65535,65535,65535,65535,65535 reset=brown-out" (the algorithm: get algo)
-    const ControlStatus s = control_status();
+    const Sample& s = g_last;
     ok();
     put_param(ParamId::mode);
     line_P(PSTR(" w="));
@@ -102,7 +127,7 @@ void status() {
     line_c(',');
     line_u(uart_tx_dropped());
     line_c(',');
-    line_u(s.log_dropped);
+    line_u(g_log_dropped);
     line_c(',');
     line_u(events_lost());
     line_c(',');
@@ -226,7 +251,8 @@ void run(char* line) {
             } else {
                 return err(PSTR("expected on, off or every N"));
             }
-            control_set_log_every(every);
+            g_log_every = every;
+            g_log_count = 0;
             ok();
             line_P(PSTR(" log every="));
             line_u(every);
@@ -265,6 +291,10 @@ void run(char* line) {
 void shell_init() { g_len = 0; }
 
 void shell_service() {
+    if (control_take_sample(g_last) && g_log_every && ++g_log_count >= g_log_every) {
+        g_log_count = 0;
+        data_line(g_last);
+    }
     bool saved;
     uint8_t slot;
     uint16_t seq;

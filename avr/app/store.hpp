@@ -12,10 +12,8 @@ struct StoreState {
     int newest;  // -1: no valid record
 };
 
-StoreState store_scan();
 // Loads the newest valid record into p; false (p untouched) if there is none.
 bool store_load(pscontrol::ParamSet& p, StoreState& st);
 bool store_save_begin(const pscontrol::ParamSet& p);  // false if a save is already running
 // Drives a running save; returns true once when it has finished, with the result in ok/slot/seq.
 bool store_service(bool& ok, uint8_t& slot, uint16_t& seq);
-bool store_busy();

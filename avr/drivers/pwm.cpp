@@ -2,7 +2,6 @@
 
 #include <avr/interrupt.h>
 #include <avr/io.h>
-#include <util/atomic.h>
 
 #include "../board/board_map.hpp"
 
@@ -23,17 +22,6 @@ void pwm_init() {
     TCCR1A = (1 << WGM11) | (1 << WGM10);  // mode 7, OC1A disconnected: PB1 low
     TCCR1B = (1 << WGM12) | (1 << CS11);   // /8
     TIMSK1 = 1 << TOIE1;
-}
-
-void pwm_set(uint16_t counts) {
-    if (counts > 1024) counts = 1024;
-    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) { g_target = counts; }
-}
-
-uint16_t pwm_get() {
-    uint16_t v;
-    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) { v = g_target; }
-    return v;
 }
 
 ISR(TIMER1_OVF_vect) {

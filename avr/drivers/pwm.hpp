@@ -9,11 +9,9 @@
 #include <stdint.h>
 
 void pwm_init();
-// Any context; takes effect at the next PWM period.
-void pwm_set(uint16_t counts);
-// The same from an interrupt (interrupts already off): no call, so the ISR saves fewer registers.
+// Sets the output (interrupts off: from an interrupt or an atomic block); takes effect at the next PWM
+// period. Inline: no call, so the tick ISR saves fewer registers.
 namespace pwm_detail {
 extern volatile uint16_t g_target;
 }
 inline void pwm_set_from_isr(uint16_t counts) { pwm_detail::g_target = counts > 1024 ? 1024 : counts; }
-uint16_t pwm_get();

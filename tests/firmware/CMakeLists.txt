@@ -1,6 +1,6 @@
 # The application firmware (build/fw/pscontrol.elf, ATmega168) in simavr through the harness.
 add_executable(firmware_tests test_closed_loop.cpp test_shell.cpp test_store.cpp)
-target_link_libraries(firmware_tests PRIVATE pssim GTest::gtest_main)
+target_link_libraries(firmware_tests PRIVATE pssim pscontrol GTest::gtest_main)  # pscontrol: the EEPROM layout
 target_include_directories(firmware_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ../support)
 target_compile_definitions(firmware_tests PRIVATE FW_IMAGE="${FW_OUTPUT_DIR}/pscontrol.elf"
   FW_TEST_IMAGE="${FW_OUTPUT_DIR}/pscontrol_test.elf" FW_MCU="atmega168")

@@ -2,11 +2,14 @@
 // EEPROM, and the watchdog.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <vector>
 #include <unistd.h>
 
 #include "firmware_board.hpp"
+#include "pscontrol/eeprom_layout.hpp"
 
 using namespace fwtest;
 
@@ -19,6 +22,39 @@ bool has_event(FirmwareBoard& f, const std::string& name) {
     for (const auto& l : f.lines)
         if (l.rfind("ev ", 0) == 0 && l.find(" " + name) != std::string::npos) return true;
     return false;
+}
+
+// Layout 1 (firmware 0.1.0), written here independently of lib/pscontrol: 28-byte records ('P' 'S' 1,
+// seq, algo mode kr ti td tv eps w m wsrc in 1 1 2 4 4 2 2 2 2 1 bytes, CRC-16/CCITT-FALSE) at 0x000 and
+// 0x020, the event ring (8-byte entries, check 0xA5 ^ xor) at 0x040.
+std::vector<uint8_t> layout1_image(uint16_t seq_a, int32_t kr_a, uint16_t seq_b, int32_t kr_b) {
+    std::vector<uint8_t> ee(512, 0xFF);
+    auto record = [&ee](uint16_t at, uint16_t seq, int32_t kr) {
+        const int32_t v[10] = {0, 1, kr, 600, 0, 110, 1000, 2000, 0, 0};  // ps auto kr 0.6 s 0.11 s 1.0 2 V
+        const int width[10] = {1, 1, 2, 4, 4, 2, 2, 2, 2, 1};
+        std::vector<uint8_t> r = {'P', 'S', 1, uint8_t(seq), uint8_t(seq >> 8)};
+        for (int i = 0; i < 10; ++i)
+            for (int b = 0; b < width[i]; ++b) r.push_back(uint8_t(uint32_t(v[i]) >> (8 * b)));
+        uint16_t crc = 0xFFFF;
+        for (uint8_t c : r) {
+            crc ^= uint16_t(c << 8);
+            for (int k = 0; k < 8; ++k) crc = uint16_t(crc & 0x8000 ? (crc << 1) ^ 0x1021 : crc << 1);
+        }
+        r.push_back(uint8_t(crc));
+        r.push_back(uint8_t(crc >> 8));
+        EXPECT_EQ(r.size(), 28u);
+        std::copy(r.begin(), r.end(), ee.begin() + at);
+    };
+    record(0x000, seq_a, kr_a);
+    record(0x020, seq_b, kr_b);
+    for (int i = 0; i < 32; ++i) {  // a full ring of "saved" events (kind 8), seq 100..131
+        uint8_t* e = &ee[0x040 + 8 * ((100 + i) % 32)];
+        const uint8_t b[7] = {uint8_t(100 + i), 0, uint8_t(i), 0, 0, 8, 1};
+        uint8_t x = 0xA5;
+        for (int k = 0; k < 7; ++k) x ^= (e[k] = b[k]);
+        e[7] = x;
+    }
+    return ee;
 }
 
 const char* kSetA[] = {"set kr 1.25", "set ti 0.6", "set w 2"};
@@ -52,12 +88,46 @@ TEST(FirmwareStore, CorruptEepromGivesDefaultsAndAnEvent) {
     const std::string file = tmp("corrupt");
     {
         std::ofstream o(file, std::ios::binary);
-        for (int i = 0; i < 512; ++i) o.put(char(i < 64 ? (i * 37 + 11) : 0xFF));  // garbage in both slots
+        // garbage in both slots
+        for (int i = 0; i < 512; ++i) o.put(char(i < pscontrol::kEventRingAddress ? (i * 37 + 11) : 0xFF));
     }
     FirmwareBoard f(file);
     EXPECT_EQ(f.ask("get kr"), "ok kr=1.000");
     EXPECT_TRUE(has_event(f, "eeprom-corrupt"));
     std::remove(file.c_str());
+}
+
+TEST(FirmwareStore, AnOlderLayoutGivesDefaultsAndAnEventNeverAMix) {
+    for (const bool a_newer : {false, true}) {
+        const std::string file = tmp("layout1");
+        {
+            const auto ee = layout1_image(a_newer ? 8 : 7, 2500, a_newer ? 7 : 8, 3000);
+            std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(ee.data()), ee.size());
+        }
+        FirmwareBoard f(file);
+        EXPECT_EQ(f.ask("get"), "ok algo=ps mode=auto kr=1.000 ti=0.500 td=0.000 tv=0.110 eps=1.000 w=0.000 "
+                                "m=0.000 wsrc=uart")
+            << a_newer;
+        f.ask("events");
+        f.run_until(f.board.sim().time() + 0.5);
+        int corrupt = 0, listed = 0, old_entries = 0;
+        for (const auto& l : f.lines) {
+            if (l.rfind("ev seq=", 0) != 0) continue;
+            ++listed;
+            if (l.find(" eeprom-corrupt arg=3") != std::string::npos) ++corrupt;  // both slots unreadable
+            if (l.find(" saved") != std::string::npos || std::stoi(l.substr(7)) >= 100) ++old_entries;
+        }
+        EXPECT_EQ(corrupt, 1) << a_newer;
+        EXPECT_GE(listed, 2) << a_newer;       // power-on and eeprom-corrupt
+        EXPECT_EQ(old_entries, 0) << a_newer;  // the old ring's entries are neither listed nor continued
+        // and a save starts the new layout: it survives a power cycle
+        EXPECT_EQ(f.ask("set kr 1.5"), "ok kr=1.500");
+        EXPECT_EQ(f.ask("save", 1.0).substr(0, 8), "ok saved");
+        f.board.power_cycle();
+        f.wait_reply(0.3);
+        EXPECT_EQ(f.ask("get kr"), "ok kr=1.500");
+        std::remove(file.c_str());
+    }
 }
 
 TEST(FirmwareStore, PowerCutAtAnyInstantOfASaveLeavesTheOldOrTheNewSet) {
@@ -89,9 +159,9 @@ TEST(FirmwareStore, PowerCutAtAnyInstantOfASaveLeavesTheOldOrTheNewSet) {
         f.run_until(1.5);
         const auto& w = f.board.eeprom().writes();
         ASSERT_GT(w.size(), before + 5);
-        // the record's writes (the event log writes go elsewhere: addresses >= 0x40)
+        // the record's writes (the event log writes go elsewhere: the ring after the slots)
         for (size_t i = before; i < w.size(); ++i)
-            if (w[i].address < 0x40) {
+            if (w[i].address < pscontrol::kEventRingAddress) {
                 if (!first) first = w[i].cycle;
                 last = w[i].cycle;
             }
@@ -189,7 +259,7 @@ TEST(FirmwareStore, OneCorruptSlotFallsBackToTheOtherWithAnEvent) {
     }
     {
         std::fstream io(file, std::ios::in | std::ios::out | std::ios::binary);
-        io.seekp(0x20 + 9);  // a byte inside slot B's record
+        io.seekp(pscontrol::kSlotAddress[1] + 9);  // a byte inside slot B's record
         io.put(char(0x5A));
     }
     FirmwareBoard f(file);

@@ -410,8 +410,10 @@ TEST(Bootloader, ATruncatedImageOverAnOlderApplicationStaysInTheBootloader) {
 
 TEST(Bootloader, APaddedImageStaysInTheBootloader) {
     const auto image = stk::read_hex(APP_HEX);
-    ASSERT_LT(image.size() % kPage + 40, kPage);  // the first padding stays inside the last page
-    for (size_t pad : {size_t(40), size_t(300)}) {
+    // the first padding stays inside the image's last page (whatever the image's length; a page-aligned
+    // image gets 40 bytes in a fresh page), the second runs over into the next pages
+    const size_t room = kPage - image.size() % kPage;
+    for (size_t pad : {std::min<size_t>(40, room), size_t(300)}) {
         ProductBoard b("");
         auto padded = image;
         padded.resize(image.size() + pad, 0x00);  // e.g. objcopy --pad-to (gap fill 0)

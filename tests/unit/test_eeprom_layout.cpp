@@ -19,6 +19,59 @@ TEST(EepromLayout, LayoutFitsAndDoesNotOverlap) {
     EXPECT_LE(kEventRingAddress + kEventRingEntries * kEventEntrySize, kEepromSize);
 }
 
+TEST(EepromLayout, RecordIsTheDocumentedLayoutVersion2) {
+    ParamSet p;
+    default_params(p);
+    p.set(ParamId::ti, 0x0A0B0C);
+    uint8_t b[kRecordSize];
+    encode_record(p, 0x1234, b);
+    EXPECT_EQ(kRecordSize, 47);
+    EXPECT_EQ(b[0], 'P');
+    EXPECT_EQ(b[1], 'S');
+    EXPECT_EQ(b[2], 2);  // the layout version
+    EXPECT_EQ(b[3], 0x34);
+    EXPECT_EQ(b[4], 0x12);
+    for (uint8_t i = 0; i < kParamCount; ++i)  // every value as a little-endian int32, in ParamId order
+        for (int k = 0; k < 4; ++k) EXPECT_EQ(b[5 + 4 * i + k], uint8_t(uint32_t(p.v[i]) >> (8 * k))) << int(i);
+    const uint16_t crc = crc16_ccitt(b, 45);
+    EXPECT_EQ(b[45], uint8_t(crc));
+    EXPECT_EQ(b[46], uint8_t(crc >> 8));
+}
+
+// Layout 1 (firmware 0.1.0), built here by hand: 'P' 'S' 1, seq, fields of 1 1 2 4 4 2 2 2 2 1 bytes, CRC.
+TEST(EepromLayout, ALayout1RecordIsRefusedNotReadAsAMix) {
+    const int32_t v[kParamCount] = {0, 1, 2500, 600, 0, 110, 1000, 2000, 0, 0};
+    const int width[kParamCount] = {1, 1, 2, 4, 4, 2, 2, 2, 2, 1};
+    uint8_t old[kRecordSize];
+    std::memset(old, 0xFF, sizeof old);
+    int k = 0;
+    for (int c : {int('P'), int('S'), 1, 7, 0}) old[k++] = uint8_t(c);
+    for (uint8_t i = 0; i < kParamCount; ++i)
+        for (int b = 0; b < width[i]; ++b) old[k++] = uint8_t(uint32_t(v[i]) >> (8 * b));
+    const uint16_t crc = crc16_ccitt(old, 26);
+    old[26] = uint8_t(crc);
+    old[27] = uint8_t(crc >> 8);
+    ParamSet q;
+    default_params(q);
+    uint16_t s = 99;
+    EXPECT_EQ(decode_record(old, q, s), RecordStatus::bad_version);  // slot A of a layout-1 EEPROM
+    EXPECT_EQ(q.get(ParamId::kr), 1000);
+    EXPECT_EQ(s, 99);
+    // slot B of layout 2 starts inside layout 1's slot B (0x020), at its byte 16: T_D's top byte, never 'P'
+    EXPECT_EQ(kSlotAddress[1] - 0x020, 16);
+    uint8_t at_b[kRecordSize];
+    std::memset(at_b, 0xFF, sizeof at_b);
+    std::memcpy(at_b, old + 16, 12);
+    EXPECT_EQ(decode_record(at_b, q, s), RecordStatus::bad_magic);
+    // and layout 1's event entries (check 0xA5 ^ xor) are torn entries now
+    uint8_t e[kEventEntrySize] = {100, 0, 5, 0, 0, 8, 1, 0};  // seq 100, sample 5, saved, slot 1
+    uint8_t x = 0xA5;
+    for (int i = 0; i < 7; ++i) x ^= e[i];
+    e[7] = x;
+    Event d{};
+    EXPECT_FALSE(decode_event(e, d));
+}
+
 TEST(EepromLayout, RecordRoundTripsEveryValidSet) {
     std::mt19937 rng(3);
     for (int k = 0; k < 5000; ++k) {
@@ -86,7 +139,7 @@ TEST(EepromLayout, NewestSlotWinsAcrossTheSequenceWrap) {
 }
 
 TEST(EepromLayout, EventEntriesRoundTripAndTornOnesAreRejected) {
-    const Event e{513, 0x123456, EventKind::param_changed, 4};
+    const Event e{513, EventKind::param_changed, 4, 0x123456};
     uint8_t b[kEventEntrySize];
     encode_event(e, b);
     Event d{};
@@ -95,6 +148,9 @@ TEST(EepromLayout, EventEntriesRoundTripAndTornOnesAreRejected) {
     EXPECT_EQ(d.sample, 0x123456u);
     EXPECT_EQ(d.kind, EventKind::param_changed);
     EXPECT_EQ(d.arg, 4);
+    const uint8_t documented[7] = {0x01, 0x02, 7, 4, 0x56, 0x34, 0x12};  // seq, kind, arg, sample (LE)
+    EXPECT_EQ(std::memcmp(b, documented, 7), 0);
+    EXPECT_EQ(b[7], uint8_t(0xA7 ^ 0x01 ^ 0x02 ^ 7 ^ 4 ^ 0x56 ^ 0x34 ^ 0x12));
     for (int i = 0; i < kEventEntrySize; ++i) {
         uint8_t t[kEventEntrySize];
         std::memcpy(t, b, sizeof t);
@@ -105,4 +161,18 @@ TEST(EepromLayout, EventEntriesRoundTripAndTornOnesAreRejected) {
     std::memset(blank, 0xFF, sizeof blank);
     EXPECT_FALSE(decode_event(blank, d));
     EXPECT_STREQ(event_name(EventKind::reset_watchdog), "watchdog");
+}
+
+TEST(EepromLayout, EveryEventKindHasItsDocumentedName) {
+    const char* want[] = {"none",     "power-on",       "external", "brown-out", "watchdog", "mode-auto",
+                          "mode-manual", "param",       "saved",    "loaded",    "defaults", "eeprom-blank",
+                          "eeprom-corrupt", "sat-high", "sat-low",  "sat-left",  "bootloader", "upgraded"};
+    ASSERT_EQ(sizeof want / sizeof *want, size_t(EventKind::count));
+    for (uint8_t k = 0; k < uint8_t(EventKind::count); ++k) {
+        EXPECT_STREQ(event_name(EventKind(k)), want[k]);
+        char buf[16];
+        event_name_copy(EventKind(k), buf);
+        EXPECT_STREQ(buf, want[k]);
+    }
+    EXPECT_STREQ(event_name(EventKind::count), "none");  // out of range
 }

@@ -7,14 +7,21 @@
 namespace pscontrol {
 namespace {
 
-// Field widths of the record after the 5-byte header, in ParamId order.
-const uint8_t kWidth[kParamCount] PSC_FLASH = {1, 1, 2, 4, 4, 2, 2, 2, 2, 1};
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the record is the ParamSet's little-endian memory image");
 
-const char kEventNames[][16] PSC_FLASH = {
-    "none",     "power-on",  "external", "brown-out",  "watchdog",      "mode-auto",
-    "mode-manual", "param",  "saved",    "loaded",     "defaults",      "eeprom-blank",
-    "eeprom-corrupt", "sat-high", "sat-low", "sat-left", "rx-overflow",
-    "bootloader", "upgraded"};
+// "\0"-separated, in EventKind order: 16 bytes a name would waste 120 bytes of flash.
+const char kEventNames[] PSC_FLASH =
+    "none\0power-on\0external\0brown-out\0watchdog\0mode-auto\0mode-manual\0param\0saved\0loaded\0"
+    "defaults\0eeprom-blank\0eeprom-corrupt\0sat-high\0sat-low\0sat-left\0bootloader\0upgraded";
+
+const char* event_name_at(EventKind k) {
+    uint8_t i = uint8_t(k) < uint8_t(EventKind::count) ? uint8_t(k) : 0;
+    const char* p = kEventNames;
+    while (i--)
+        while (psc_flash_byte(p++)) {
+        }
+    return p;
+}
 
 }  // namespace
 
@@ -32,32 +39,22 @@ void encode_record(const ParamSet& p, uint16_t seq, uint8_t out[kRecordSize]) {
     out[2] = kRecordVersion;
     out[3] = uint8_t(seq);
     out[4] = uint8_t(seq >> 8);
-    uint8_t k = 5;
-    for (uint8_t i = 0; i < kParamCount; ++i) {
-        uint32_t v = uint32_t(p.v[i]);
-        for (uint8_t b = psc_flash_byte(&kWidth[i]); b; --b, v >>= 8) out[k++] = uint8_t(v);
-    }
+    memcpy(out + kRecordHeader, p.v, sizeof p.v);
     const uint16_t crc = crc16_ccitt(out, kRecordSize - 2);
     out[kRecordSize - 2] = uint8_t(crc);
     out[kRecordSize - 1] = uint8_t(crc >> 8);
 }
 
 RecordStatus decode_record(const uint8_t in[kRecordSize], ParamSet& p, uint16_t& seq) {
-    bool blank = true;
-    for (uint8_t i = 0; i < kRecordSize; ++i) blank = blank && in[i] == 0xFF;
-    if (blank) return RecordStatus::blank;
+    uint8_t all = 0xFF;
+    for (uint8_t i = 0; i < kRecordSize; ++i) all &= in[i];
+    if (all == 0xFF) return RecordStatus::blank;
     if (in[0] != 'P' || in[1] != 'S') return RecordStatus::bad_magic;
     if (in[2] != kRecordVersion) return RecordStatus::bad_version;
     const uint16_t crc = uint16_t(in[kRecordSize - 2] | (in[kRecordSize - 1] << 8));
     if (crc != crc16_ccitt(in, kRecordSize - 2)) return RecordStatus::bad_crc;
     ParamSet q;
-    uint8_t k = 5;
-    for (uint8_t i = 0; i < kParamCount; ++i) {
-        uint32_t v = 0;
-        const uint8_t w = psc_flash_byte(&kWidth[i]);
-        for (uint8_t b = 0; b < w; ++b) v |= uint32_t(in[k++]) << (8 * b);
-        q.v[i] = int32_t(v);
-    }
+    memcpy(q.v, in + kRecordHeader, sizeof q.v);
     if (!params_in_range(q)) return RecordStatus::out_of_range;
     p = q;
     seq = uint16_t(in[3] | (in[4] << 8));
@@ -73,38 +70,32 @@ int newest_slot(RecordStatus a, uint16_t seq_a, RecordStatus b, uint16_t seq_b) 
 }
 
 void event_name_copy(EventKind k, char* buf) {
-    const uint8_t i = uint8_t(k) < uint8_t(EventKind::count) ? uint8_t(k) : 0;
-    psc_flash_copy(buf, kEventNames[i], 16);
+    for (const char* p = event_name_at(k); (*buf++ = char(psc_flash_byte(p++))) != 0;) {
+    }
 }
 
 #if !defined(__AVR__)
-const char* event_name(EventKind k) {
-    const uint8_t i = uint8_t(k) < uint8_t(EventKind::count) ? uint8_t(k) : 0;
-    return kEventNames[i];
-}
+const char* event_name(EventKind k) { return event_name_at(k); }
 #endif
 
+namespace {
+uint8_t event_check(const uint8_t* b) {
+    uint8_t x = kEventCheck;
+    for (uint8_t i = 0; i < kEventEntrySize - 1; ++i) x ^= b[i];
+    return x;
+}
+}  // namespace
+
 void encode_event(const Event& e, uint8_t out[kEventEntrySize]) {
-    out[0] = uint8_t(e.seq);
-    out[1] = uint8_t(e.seq >> 8);
-    out[2] = uint8_t(e.sample);
-    out[3] = uint8_t(e.sample >> 8);
-    out[4] = uint8_t(e.sample >> 16);
-    out[5] = uint8_t(e.kind);
-    out[6] = e.arg;
-    uint8_t x = 0xA5;
-    for (uint8_t i = 0; i < 7; ++i) x ^= out[i];
-    out[7] = x;
+    memcpy(out, &e, kEventEntrySize - 1);
+    out[kEventEntrySize - 1] = event_check(out);
 }
 
 bool decode_event(const uint8_t in[kEventEntrySize], Event& e) {
-    uint8_t x = 0xA5;
-    for (uint8_t i = 0; i < 7; ++i) x ^= in[i];
-    if (x != in[7] || in[5] == 0 || in[5] >= uint8_t(EventKind::count)) return false;
-    e.seq = uint16_t(in[0] | (in[1] << 8));
-    e.sample = uint32_t(in[2]) | (uint32_t(in[3]) << 8) | (uint32_t(in[4]) << 16);
-    e.kind = EventKind(in[5]);
-    e.arg = in[6];
+    const uint8_t kind = in[2];
+    if (event_check(in) != in[kEventEntrySize - 1] || kind == 0 || kind >= uint8_t(EventKind::count)) return false;
+    memcpy(&e, in, kEventEntrySize - 1);
+    reinterpret_cast<uint8_t*>(&e)[kEventEntrySize - 1] = 0;  // the sample index's top byte
     return true;
 }
 

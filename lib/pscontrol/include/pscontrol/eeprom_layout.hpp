@@ -1,21 +1,27 @@
 // The EEPROM layout (ATmega88: 512 bytes), shared by the firmware and `psctl eeprom-image`.
 //
-//   0x000  slot A: parameter record (28 bytes, 32 reserved)
-//   0x020  slot B: parameter record
-//   0x040  event ring: 32 entries of 8 bytes (to 0x13F)
-//   0x140  free
+//   0x000  slot A: parameter record (47 bytes, 48 reserved)
+//   0x030  slot B: parameter record
+//   0x060  event ring: 32 entries of 8 bytes (to 0x15F)
+//   0x160  free
 //
-// Parameter record (little-endian):
+// Parameter record, layout version 2 (little-endian):
 //   0  'P' 'S'        magic
 //   2  version        kRecordVersion
 //   3  seq (u16)      incremented by every save; the valid slot with the newer seq wins
-//   5  algo, mode     (u8 each)
-//   7  kr (u16), ti (u32), td (u32), tv (u16), eps (u16), w (u16), m (u16), wsrc (u8)   = raw values
-//  26  CRC-16/CCITT-FALSE (u16) over bytes 0..25
+//   5  the ParamSet as it is in RAM: kParamCount int32 raw values in ParamId order (40 bytes), so the
+//      firmware copies it instead of packing each field
+//  45  CRC-16/CCITT-FALSE (u16) over bytes 0..44
 // A save writes the slot that does not hold the newest record, so a power cut at any instant leaves the
 // older record intact: on the next boot it is either the new one (CRC ok) or the old one. Never a mix.
 //
-// Event entry: seq (u16), sample (u24), kind (u8), arg (u8), check (u8 = 0xA5 ^ xor of bytes 0..6).
+// Older layouts are refused, never read as a mix: version 1 (firmware 0.1.0: 28-byte records at 0x000
+// and 0x020, the ring at 0x040) has version byte 1 in slot A, and its bytes at 0x030 (inside its slot B)
+// are never "PS" (T_D < 2^24 ms); its event entries fail the check below. Such a board starts on its
+// defaults with an `eeprom-corrupt` event.
+//
+// Event entry: the Event below as it is in RAM, with the sample index's top byte replaced by a check:
+//   seq (u16), kind (u8), arg (u8), sample (u24), check (u8 = kEventCheck ^ xor of bytes 0..6).
 #pragma once
 #include <stdint.h>
 
@@ -24,12 +30,15 @@
 namespace pscontrol {
 
 constexpr uint16_t kEepromSize = 512;
-constexpr uint16_t kSlotAddress[2] = {0x000, 0x020};
-constexpr uint8_t kRecordSize = 28;
-constexpr uint8_t kRecordVersion = 1;
-constexpr uint16_t kEventRingAddress = 0x040;
+constexpr uint16_t kSlotAddress[2] = {0x000, 0x030};
+constexpr uint8_t kRecordHeader = 5;  // magic, version, seq
+constexpr uint8_t kRecordSize = kRecordHeader + sizeof(ParamSet) + 2;
+constexpr uint8_t kRecordVersion = 2;
+constexpr uint16_t kEventRingAddress = 0x060;
 constexpr uint8_t kEventEntrySize = 8;
 constexpr uint8_t kEventRingEntries = 32;
+constexpr uint8_t kEventCheck = 0xA7;  // layout 1 used 0xA5: its entries never pass
+static_assert(kRecordSize == 47 && sizeof(ParamSet) == 4 * kParamCount, "the record holds the raw ParamSet");
 
 uint16_t crc16_ccitt(const uint8_t* data, uint16_t n, uint16_t crc = 0xFFFF);
 
@@ -59,7 +68,6 @@ enum class EventKind : uint8_t {
     sat_high,
     sat_low,
     sat_left,
-    rx_overflow,
     bootloader,  // the reset was a request for the bootloader (`boot`, or avrdude's STK500 sync)
     upgraded,    // the bootloader has just written a new application
     count
@@ -71,10 +79,11 @@ void event_name_copy(EventKind k, char* buf);  // buf >= 16
 
 struct Event {
     uint16_t seq;
-    uint32_t sample;  // 24 bits stored
     EventKind kind;
     uint8_t arg;
+    uint32_t sample;  // 24 bits stored
 };
+static_assert(sizeof(Event) == kEventEntrySize, "an event entry is the Event's memory image");
 void encode_event(const Event& e, uint8_t out[kEventEntrySize]);
 bool decode_event(const uint8_t in[kEventEntrySize], Event& e);  // false: blank or torn
 
