@@ -3,35 +3,38 @@
 #include <avr/eeprom.h>
 
 namespace {
-const uint8_t* g_src;
-uint16_t g_address;
-uint8_t g_n, g_pos;
-bool g_active;
+struct Job {
+    const uint8_t* src;
+    uint16_t address;
+    uint8_t n, pos;
+    bool active;
+} g_job;
 }  // namespace
 
 bool ee_begin(uint16_t address, const uint8_t* bytes, uint8_t n) {
-    if (g_active) return false;
-    g_src = bytes;
-    g_address = address;
-    g_n = n;
-    g_pos = 0;
-    g_active = true;
+    Job& j = g_job;
+    if (j.active) return false;
+    j = {bytes, address, n, 0, true};
     return true;
 }
 
 bool ee_service() {
-    if (!g_active || !eeprom_is_ready()) return false;
-    while (g_pos < g_n) {
-        uint8_t* a = reinterpret_cast<uint8_t*>(g_address + g_pos);
-        const uint8_t v = g_src[g_pos++];
+    Job& j = g_job;
+    // Unchanged bytes are skipped in the same call; a changed one starts its write (EEPE busy 3.4 ms) and
+    // ends the call; the job ends at the first call that finds the EEPROM ready after its last byte.
+    while (j.active && eeprom_is_ready()) {
+        if (j.pos == j.n) {
+            j.active = false;
+            return true;
+        }
+        uint8_t* a = reinterpret_cast<uint8_t*>(j.address + j.pos);
+        const uint8_t v = j.src[j.pos++];
         if (eeprom_read_byte(a) != v) {
-            eeprom_write_byte(a, v);  // starts the write; EEPE busy for 3.4 ms
-            return false;
+            eeprom_write_byte(a, v);
+            return false;  // one byte per call, whatever the EEPROM reports next
         }
     }
-    if (!eeprom_is_ready()) return false;
-    g_active = false;
-    return true;
+    return false;
 }
 
 void ee_read(uint16_t address, uint8_t* bytes, uint8_t n) {
