@@ -13,14 +13,20 @@ struct Store {
     uint16_t seq;
 } g_store;
 
-// Both slots decoded; a (b) holds slot A's (B's) set when it is valid (they may be the same scratch).
-StoreState scan(ParamSet& a, ParamSet& b) {
+// Slot i decoded; p (and seq) written only when it is valid.
+RecordStatus read_slot(uint8_t i, ParamSet& p, uint16_t& seq) {
+    uint8_t r[kRecordSize];
+    ee_read(kSlotAddress[i], r, kRecordSize);
+    return decode_record(r, p, seq);
+}
+
+// Both slots' status and sequence numbers (their sets go to a scratch copy: the AVR's stack is small).
+StoreState scan() {
     StoreState st;
+    ParamSet scratch;
     for (uint8_t i = 0; i < 2; ++i) {
-        uint8_t r[kRecordSize];
         st.seq[i] = 0;
-        ee_read(kSlotAddress[i], r, kRecordSize);
-        st.slot[i] = decode_record(r, i ? b : a, st.seq[i]);
+        st.slot[i] = read_slot(i, scratch, st.seq[i]);
     }
     st.newest = newest_slot(st.slot[0], st.seq[0], st.slot[1], st.seq[1]);
     return st;
@@ -28,18 +34,15 @@ StoreState scan(ParamSet& a, ParamSet& b) {
 }  // namespace
 
 bool store_load(ParamSet& p, StoreState& st) {
-    ParamSet q[2];
-    st = scan(q[0], q[1]);
-    if (st.newest < 0) return false;
-    p = q[st.newest];
-    return true;
+    st = scan();
+    uint16_t seq;  // the newest slot is never the one a running save writes: it reads as scanned
+    return st.newest >= 0 && read_slot(uint8_t(st.newest), p, seq) == RecordStatus::ok;
 }
 
 bool store_save_begin(const ParamSet& p) {
     Store& s = g_store;
     if (s.state != Save::idle) return false;
-    ParamSet scratch;
-    const StoreState st = scan(scratch, scratch);
+    const StoreState st = scan();
     s.slot = save_slot(st.newest);
     s.seq = st.newest < 0 ? 1 : uint16_t(st.seq[st.newest] + 1);
     encode_record(p, s.seq, s.record);
@@ -57,8 +60,7 @@ bool store_service(bool& ok, uint8_t& slot, uint16_t& seq) {
     if (!ee_service()) return false;
     s.state = Save::idle;
     // read back: the record must decode as written
-    ParamSet scratch;
-    const StoreState st = scan(scratch, scratch);
+    const StoreState st = scan();
     ok = st.slot[s.slot] == RecordStatus::ok && st.seq[s.slot] == s.seq;
     slot = s.slot;
     seq = s.seq;

@@ -53,10 +53,14 @@ RecordStatus decode_record(const uint8_t in[kRecordSize], ParamSet& p, uint16_t&
     if (in[2] != kRecordVersion) return RecordStatus::bad_version;
     const uint16_t crc = uint16_t(in[kRecordSize - 2] | (in[kRecordSize - 1] << 8));
     if (crc != crc16_ccitt(in, kRecordSize - 2)) return RecordStatus::bad_crc;
-    ParamSet q;
-    memcpy(q.v, in + kRecordHeader, sizeof q.v);
-    if (!params_in_range(q)) return RecordStatus::out_of_range;
-    p = q;
+    // the table's ranges, checked on the record's bytes: no second ParamSet on the (AVR's small) stack
+    for (uint8_t i = 0; i < kParamCount; ++i) {
+        int32_t v;
+        memcpy(&v, in + kRecordHeader + 4 * i, 4);
+        const ParamInfo info = param_info(ParamId(i));
+        if (v < info.min || v > info.max) return RecordStatus::out_of_range;
+    }
+    memcpy(p.v, in + kRecordHeader, sizeof p.v);
     seq = uint16_t(in[3] | (in[4] << 8));
     return RecordStatus::ok;
 }
