@@ -74,7 +74,11 @@ bool uart_write(const char* s) {
         ++g_tx_dropped;
         return false;
     }
-    while (*s) uart_put(*s++);
+    // the bytes first, then the head once: the UDRE interrupt never sees a byte not written yet
+    uint8_t h = g_tx_head;
+    for (; *s; ++s, h = uint8_t((h + 1) & (kTxSize - 1))) g_tx[h] = uint8_t(*s);
+    g_tx_head = h;
+    UCSR0B |= 1 << UDRIE0;
     return true;
 }
 
