@@ -113,7 +113,7 @@ std::map<std::string, unsigned> flash_bytes(const std::string& elf) {
         const std::string name = line + used;
         const bool lib = name.find("pscontrol::") != std::string::npos;
         const bool design = name.find("design") != std::string::npos || name.find("check") != std::string::npos ||
-                            name.find("term_q24") != std::string::npos || name.find("add_weighted") != std::string::npos ||
+                            name.find("::term(") != std::string::npos || name.find("add_abs") != std::string::npos ||
                             name.find("configure") != std::string::npos || name.find("set_coefficients") != std::string::npos;
         if (lib) out[design ? "parameter conversion (design, check, configure)" : "control (update, limits, modes)"] += size;
         if (name.find("__udivmod64") != std::string::npos || name.find("__udivdi3") != std::string::npos)
@@ -184,24 +184,20 @@ int main(int argc, char** argv) {
     }
     std::printf("\nFlash bytes of lib/pscontrol in this image (all five laws share them):\n");
     for (const auto& f : flash) std::printf("  %-50s %5u\n", f.first.c_str(), f.second);
-    // Per law, from a plain -Os compile of controller.cpp (LTO folds the laws into update()).
+    // Without LTO (a plain -Os compile of controller.cpp): the one kernel every law runs, and the rest.
     if (std::FILE* f = std::fopen((elf.substr(0, elf.find_last_of('/')) + "/controller_laws.sizes.txt").c_str(), "r")) {
-        unsigned step[3] = {0, 0, 0}, shared = 0;
+        unsigned kernel = 0, rest = 0;
         char line[512];
         while (std::fgets(line, sizeof line, f)) {
             unsigned addr = 0, size = 0;
             char type = 0;
             int used = 0;
-            if (std::sscanf(line, "%u %u %c %n", &addr, &size, &type, &used) < 3) continue;
-            const std::string name = line + used;
-            if (name.find("step_ps") != std::string::npos) step[0] += size;
-            else if (name.find("step_euler") != std::string::npos) step[1] += size;
-            else if (name.find("step_recursive") != std::string::npos) step[2] += size;
-            else if (type == 'T' || type == 't') shared += size;
+            if (std::sscanf(line, "%u %u %c %n", &addr, &size, &type, &used) < 3 || (type != 'T' && type != 't')) continue;
+            (std::string(line + used).find("::update(") != std::string::npos ? kernel : rest) += size;
         }
         std::fclose(f);
-        std::printf("Per law without LTO: ps %u, euler-pi/pid %u, bilinear-pi/pid %u bytes of step code, plus %u shared "
-                    "(update, modes, limits)\n", step[0], step[1], step[2], shared);
+        std::printf("Without LTO: update (the kernel of all five laws, modes, tracking, clamp) %u bytes, limits/modes/"
+                    "configure %u\n", kernel, rest);
     }
     std::printf("AVR vs host outputs: %s (%d mismatching updates)\n", bad ? "DIFFERENT" : "identical", bad);
     return bad ? 1 : 0;

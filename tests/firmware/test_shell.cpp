@@ -45,7 +45,7 @@ TEST(FirmwareShell, BadInputGetsErrAndChangesNothing) {
         {"set kr 31", "err out of range"},
         {"set tv 0", "err out of range"},
         {"set w 5.5", "err out of range"},
-        {"set kr 15", "err gain too high for fixed point"},
+        {"set kr 30", "err gain too high for fixed point"},
         {"set nosuch 1", "err unknown parameter"},
         {"set kr", "err missing argument"},
         {"set", "err missing argument"},

@@ -142,7 +142,8 @@ TEST(IntegerDesign, RefusesGainsThatCouldOverflowAndKeepsTheOldSet) {
     EXPECT_EQ(ctl.configure({30000, 1, 0, 10000}), Status::gain_too_high);
     EXPECT_EQ(ctl.coefficients().kp, before.kp);
     EXPECT_EQ(ctl.coefficients().ki, before.ki);
-    // The largest K_R the PS accepts with a slow integral: |kp| 2048 + |ki| 1024 + 2^26 <= 2^31 - 1.
+    // The largest K_R the PS accepts with a slow integral: the kernel's b0 = kp, b1 = ki - kp, and
+    // 1024 (|b0| + |b1|) + 2^26 <= 2^31 - 1, i.e. about 2 K_R <= 31.
     EXPECT_EQ(ctl.configure({15000, 100000, 0, 1}), Status::ok);
     EXPECT_EQ(ctl.configure({16000, 100000, 0, 1}), Status::gain_too_high);
 }
@@ -156,8 +157,8 @@ TEST(IntegerDesign, BengtssonsOwnIntegersAreRefusedForATenBitActuator) {
 }
 
 TEST(Recursion, JuryRuleAgreesWithNumericRootsForEverySmallIntegerPair) {
-    for (int a1 = -2; a1 <= 2; ++a1) {
-        for (int a2 = -2; a2 <= 2; ++a2) {
+    for (int a1 = -4; a1 <= 4; ++a1) {
+        for (int a2 = -4; a2 <= 4; ++a2) {
             // roots of z^2 - a1 z - a2
             const std::complex<double> disc = std::sqrt(std::complex<double>(a1 * a1 + 4.0 * a2, 0));
             const std::complex<double> r1 = (double(a1) + disc) / 2.0, r2 = (double(a1) - disc) / 2.0;
@@ -168,6 +169,12 @@ TEST(Recursion, JuryRuleAgreesWithNumericRootsForEverySmallIntegerPair) {
             EXPECT_EQ(check_recursive(c) == Status::ok, stable) << "a1=" << a1 << " a2=" << a2;
         }
     }
+    // the int8 extremes, where a careless |a| would overflow
+    for (int a : {-128, -127, 127})
+        for (int b : {-128, -1, 0, 1, 127}) {
+            EXPECT_EQ(check_recursive({int8_t(a), int8_t(b), 65536, 0, 0}), Status::unstable_recursion) << a << " " << b;
+            EXPECT_EQ(check_recursive({int8_t(b), int8_t(a), 65536, 0, 0}), Status::unstable_recursion) << b << " " << a;
+        }
 }
 
 TEST(Recursion, UnstableSetIsRefusedAndTheControllerKeepsItsCoefficients) {

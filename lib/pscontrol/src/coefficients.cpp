@@ -1,7 +1,6 @@
 #include "pscontrol/coefficients.hpp"
 
 #include "pscontrol/fixed_point.hpp"
-#include "pscontrol/flash_data.hpp"
 
 namespace pscontrol {
 namespace {
@@ -9,9 +8,8 @@ namespace {
 // Code size matters on the ATmega88 (all five laws share 6 KB with the application): the 64-bit
 // arithmetic lives in term() alone, one design and one check serve every law, the rest is 32-bit.
 //
-// Headroom in 32 bits: a law is safe when 2^26 + 1024 * sum(|q_i| * m_i) <= 2^31 - 1, where q_i are
-// its Q16 coefficients and m_i how many full-scale errors (1024 counts) each multiplies in the worst
-// case. That is sum(|q_i| * m_i) <= kHeadroom.
+// Headroom in 32 bits: the kernel (controller.cpp) is safe when 2^26 + 1024 * sum |b_i| <= 2^31 - 1 for
+// a first-order recursion (one past output of at most 2^26 in Q16), i.e. sum |b_i| <= kHeadroom.
 constexpr uint32_t kHeadroom = (uint32_t(kInt32Max) - uint32_t(kSignalMaxQ16)) / uint32_t(kSignalMax);
 
 // The three physical terms, each rounded once in 24..25 fraction bits and capped at kTermCap: a
@@ -51,11 +49,11 @@ int32_t to_q16_from(int32_t v, uint8_t frac) {
     return (v + (int32_t(1) << (drop - 1))) >> drop;
 }
 
-// |q| * m added to a running sum; saturates at kHeadroom + 1 so the caller only compares.
-uint32_t add_weighted(uint32_t sum, int32_t q, uint8_t m) {
-    uint32_t a = uint32_t(abs32(q));
+// |q| added to a running sum; saturates at kHeadroom + 1 so the caller only compares.
+uint32_t add_abs(uint32_t sum, int32_t q) {
+    const uint32_t a = uint32_t(abs32(q));
     if (a > kHeadroom) return kHeadroom + 1;
-    sum += a * m;
+    sum += a;
     return sum > kHeadroom ? kHeadroom + 1 : sum;
 }
 
@@ -65,29 +63,21 @@ bool has_derivative(Algorithm a) { return a == Algorithm::euler_pid || a == Algo
 }  // namespace
 
 Status check(Algorithm a, const Coefficients& c) {
-    // How many full-scale errors each of k0, k1, k2 can multiply (see kHeadroom):
-    //   ps        m + kp (e - e1) + ki e1              kp 2, ki 1
-    //   euler     1024 + 2 (|kp| + 2 |kd|) + |ki|        kp 2, ki 1, kd 4  (the ARW bounds I by P)
-    //   recursive a1 u1 + a2 u2 + b0 e + b1 e1 + b2 e2   1 each, plus the past outputs
-    static const uint8_t kWeights[3][3] PSC_FLASH = {{2, 1, 0}, {2, 1, 4}, {1, 1, 1}};
-    const uint8_t kind = a == Algorithm::ps ? 0 : is_recursive(a) ? 2 : 1;
-    // coefficients the law does not have must be zero
-    const bool no_k2 = a == Algorithm::ps || a == Algorithm::euler_pi || a == Algorithm::bilinear_pi;
-    if ((no_k2 && c.k2) || (kind != 2 && c.a1) || (a != Algorithm::bilinear_pid && c.a2))
+    // The shape of law a: the PS and Euler laws are velocity forms (a1 = 1, a2 = 0), only the PID laws
+    // have an e(n-2) term and only the bilinear PID a u(n-2) term.
+    if ((!has_derivative(a) && c.b2) || (a != Algorithm::bilinear_pid && c.a2) || (!is_recursive(a) && c.a1 != 1))
         return Status::coefficients_invalid;
-    uint32_t w = 0;
-    if (kind == 2) {
-        // z^2 + c1 z + c0 with c1 = -a1, c0 = -a2. Jury's conditions for roots in the closed unit disk,
-        // |c0| <= 1 and |c1| <= 1 + c0, plus: no repeated root on the circle (|c1| = 2 with c0 = 1).
-        const int8_t c1 = int8_t(-c.a1), c0 = int8_t(-c.a2);
-        const int8_t ac1 = c1 < 0 ? int8_t(-c1) : c1, ac0 = c0 < 0 ? int8_t(-c0) : c0;
-        if (ac0 > 1 || ac1 > 1 + c0 || (c0 == 1 && ac1 == 2)) return Status::unstable_recursion;
-        // |u(n-1)|, |u(n-2)| <= 1024 each count once per unit of |a| (one of them is in kHeadroom)
-        const uint8_t a_sum = uint8_t(ac1 + ac0);
-        if (a_sum > 1) w = uint32_t(a_sum - 1) * uint32_t(kQ16One);
-    }
-    const int32_t k[3] = {c.k0, c.k1, c.k2};
-    for (uint8_t i = 0; i < 3; ++i) w = add_weighted(w, k[i], psc_flash_byte(&kWeights[kind][i]));
+    // Stability of z^2 - a1 z - a2. Jury's conditions for roots in the closed unit disk, |a2| <= 1 and
+    // |a1| <= 1 - a2, plus no repeated root on the circle (|a1| = 2, a2 = -1), leave for integers exactly
+    // a1, a2 in {-1, 0, 1} without (a1 != 0, a2 = 1): |a1| >= 2 would need both roots at +-1 (repeated),
+    // |a2| >= 2 puts a root outside. Test Recursion.JuryRuleAgreesWithNumericRootsForEverySmallIntegerPair.
+    if (uint8_t(c.a1 + 1) > 2 || uint8_t(c.a2 + 1) > 2 || (c.a2 == 1 && c.a1)) return Status::unstable_recursion;
+    // Headroom: |v| <= |a1| 2^26 + |a2| 2^26 + 1024 (|b0| + |b1| + |b2|), the past outputs being clamped to
+    // +-1024 counts. kHeadroom already holds one 2^26; a second past output takes 2^26 / 1024 = 1.0 in Q16.
+    uint32_t w = c.a1 && c.a2 ? uint32_t(kQ16One) : 0;
+    w = add_abs(w, c.b0);
+    w = add_abs(w, c.b1);
+    w = add_abs(w, c.b2);
     return w <= kHeadroom ? Status::ok : Status::gain_too_high;
 }
 
@@ -98,23 +88,28 @@ Status design(Algorithm a, const ControllerParams& p, Coefficients& out) {
     const int32_t ki2 = p.ti_ms ? term(p.kp_milli, p.ts_ms, p.ti_ms, 23) : 0;     // Ki', Q24
     const int32_t kd2 = has_derivative(a) ? term(p.kp_milli, p.td_ms, p.ts_ms, 25) : 0;  // Kd', Q24
     if (kp == kTermCap || ki2 == kTermCap || kd2 == kTermCap) return Status::gain_too_high;
-    Coefficients c = {0, 0, 0, 0, 0};
+    Coefficients c = {0, 0, 0, 1, 0};
     if (!is_recursive(a)) {
-        // ps: m += kp (e - e1) + ki e1;  euler: u = kp e + I + kd (e - e1), I += ki e
-        c.k0 = to_q16_from(kp, 24);
-        c.k1 = to_q16_from(2 * ki2, 24);  // ki = K_P T_s / T_I = 2 Ki'
-        c.k2 = to_q16_from(kd2, 25);      // kd = K_P T_D / T_s = Kd' / 2
+        // kp = K_P, ki = K_P T_s / T_I = 2 Ki', kd = K_P T_D / T_s = Kd' / 2, each rounded once; then
+        //   u(n) = u(n-1) + kp (e - e1) + kd (e - 2 e1 + e2) + ki e1 (PS: forward rectangle, eq. 4)
+        //                                                    or ki e  (Euler: backward, eq. 8/9 differenced)
+        const int32_t kp16 = to_q16_from(kp, 24), ki16 = to_q16_from(2 * ki2, 24), kd16 = to_q16_from(kd2, 25);
+        c.b0 = kp16 + kd16;
+        c.b1 = -kp16 - 2 * kd16;
+        c.b2 = kd16;
+        if (a == Algorithm::ps) c.b1 += ki16;
+        else c.b0 += ki16;
     } else if (!has_derivative(a)) {
         // Eq. 20: b0 = Kp + Ki', b1 = -Kp + Ki'
-        c.a1 = 1;
-        c.k0 = to_q16_from(kp + ki2, 24);
-        c.k1 = to_q16_from(ki2 - kp, 24);
+        c.b0 = to_q16_from(kp + ki2, 24);
+        c.b1 = to_q16_from(ki2 - kp, 24);
     } else {
         // Eq. 21: b0 = Kp + Ki' + Kd', b1 = 2 Ki' - 2 Kd', b2 = -Kp + Ki' + Kd'
+        c.a1 = 0;
         c.a2 = 1;
-        c.k0 = to_q16_from(kp + ki2 + kd2, 24);
-        c.k1 = to_q16_from(2 * (ki2 - kd2), 24);
-        c.k2 = to_q16_from(ki2 + kd2 - kp, 24);
+        c.b0 = to_q16_from(kp + ki2 + kd2, 24);
+        c.b1 = to_q16_from(2 * (ki2 - kd2), 24);
+        c.b2 = to_q16_from(ki2 + kd2 - kp, 24);
     }
     s = check(a, c);
     if (s == Status::ok) out = c;
@@ -142,8 +137,6 @@ Status design_bilinear(const ControllerParams& p, bool with_derivative, Recursiv
     return s;
 }
 
-Status check_ps(const PsCoefficients& c) { return check(Algorithm::ps, to_unified(c)); }
-Status check_euler(const EulerCoefficients& c) { return check(Algorithm::euler_pid, to_unified(c)); }
 Status check_recursive(const RecursiveCoefficients& c) { return check(Algorithm::bilinear_pid, to_unified(c)); }
 
 }  // namespace pscontrol

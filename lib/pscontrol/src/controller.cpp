@@ -1,18 +1,6 @@
 #include "pscontrol/controller.hpp"
 
 namespace pscontrol {
-namespace {
-
-// a * u for the small integer recursion coefficients (|a| <= 2): adds, not a 32-bit multiply.
-inline int32_t times_small(int8_t a, int32_t u) {
-    if (a == 0) return 0;
-    int32_t v = (a & 1) ? u : u + u;
-    return a < 0 ? -v : v;
-}
-
-bool is_euler(Algorithm a) { return a == Algorithm::euler_pi || a == Algorithm::euler_pid; }
-
-}  // namespace
 
 Status Controller::configure(Algorithm a, const ControllerParams& p) {
     Coefficients c;
@@ -55,81 +43,46 @@ void Controller::set_manual_output(int16_t m) { manual_ = clamp16(m, round_q16(l
 void Controller::reset(int16_t u0) {
     out_ = clamp32(to_q16(clamp16(u0, int16_t(-kSignalMax), kSignalMax)), lo_, hi_);
     manual_ = round_q16(out_);
-    s_ = out_;  // I = u0 (euler) or u(n-2) = u0 (recursive)
+    u2_ = out_;
     e1_ = e2_ = 0;
     transfer_ = false;
     sat_ = 0;
 }
 
-// The state as if the output had been out_ for a while with error e: no proportional kick follows.
-void Controller::track(int16_t e) {
-    s_ = is_euler(alg_) ? out_ - mul_q16(c_.k0, e) : out_;
-    e1_ = e2_ = e;
-}
-
-// One function per law keeps each one's live values in registers (a combined function spills).
-int32_t Controller::step_ps(int16_t e) {
-    // m(n) = m(n-1) + K_R [e(n) - e(n-1)] + K_R (T_v / T_I) e(n-1)
-    const int16_t e1 = e1_;
-    e2_ = e1;
-    e1_ = e;
-    return out_ + mul_q16(c_.k0, int16_t(e - e1)) + mul_q16(c_.k1, e1);
-}
-
-int32_t Controller::step_euler(int16_t e) {
-    int32_t p = mul_q16(c_.k0, e);
-    if (c_.k2) p += mul_q16(c_.k2, int16_t(e - e1_));
-    e2_ = e1_;
-    e1_ = e;
-    const int32_t i = s_;
-    const int32_t candidate = i + mul_q16(c_.k1, e);
-    const int32_t v = p + candidate;
-    if (v > hi_) {
-        const int32_t on_limit = hi_ - p;  // integrate towards the limit only until P + I sits on it
-        const int32_t ceiling = i > on_limit ? i : on_limit;
-        s_ = candidate < ceiling ? candidate : ceiling;
-    } else if (v < lo_) {
-        const int32_t on_limit = lo_ - p;
-        const int32_t floor = i < on_limit ? i : on_limit;
-        s_ = candidate > floor ? candidate : floor;
-    } else {
-        s_ = candidate;
-    }
-    return v;
-}
-
-int32_t Controller::step_recursive(int16_t e) {
-    const int32_t u1 = out_;
-    int32_t v = times_small(c_.a1, u1) + mul_q16(c_.k0, e) + mul_q16(c_.k1, e1_);
-    if (c_.a2) v += times_small(c_.a2, s_);
-    if (c_.k2) v += mul_q16(c_.k2, e2_);
-    s_ = u1;  // u(n-2) <- u(n-1)
-    e2_ = e1_;
-    e1_ = e;
-    return v;
-}
-
+// The kernel (coefficients.hpp): u(n) = a1 u(n-1) + a2 u(n-2) + b0 e(n) + b1 e(n-1) + b2 e(n-2), with
+// u(n-1), u(n-2) the clamped outputs. check() guarantees a1, a2 in {-1, 0, 1} and that no partial sum
+// leaves int32.
 int16_t Controller::update(int16_t w, int16_t y) {
     const int16_t e = control_error(w, y);
+    int32_t v = out_;
     if (mode_ == Mode::manual || transfer_) {
-        if (mode_ == Mode::manual) out_ = to_q16(manual_);
+        // Tracking: the state as if the output had been v for a while with error e, so the law's next
+        // step has no proportional kick (bumpless transfer).
+        if (mode_ == Mode::manual) v = to_q16(manual_);
         transfer_ = false;
-        sat_ = 0;
-        track(e);
+        u2_ = v;
+        e1_ = e;
     } else {
-        const int32_t v = alg_ == Algorithm::ps ? step_ps(e) : is_euler(alg_) ? step_euler(e) : step_recursive(e);
-        if (v > hi_) {
-            sat_ = 1;
-            out_ = hi_;
-        } else if (v < lo_) {
-            sat_ = -1;
-            out_ = lo_;
-        } else {
-            sat_ = 0;
-            out_ = v;
-        }
+        const int32_t u1 = v;
+        v = mul_q16(c_.b0, e) + mul_q16(c_.b1, e1_);
+        if (c_.b2) v += mul_q16(c_.b2, e2_);  // PID laws only
+        if (c_.a1) v += c_.a1 > 0 ? u1 : -u1;
+        if (c_.a2) v += c_.a2 > 0 ? u2_ : -u2_;
+        u2_ = u1;
     }
-    return round_q16(out_);
+    e2_ = e1_;
+    e1_ = e;
+    int8_t sat = 0;
+    if (v > hi_) {
+        sat = 1;
+        v = hi_;
+    } else if (v < lo_) {
+        sat = -1;
+        v = lo_;
+    }
+    sat_ = sat;
+    out_ = v;
+    return round_q16(v);
 }
 
 }  // namespace pscontrol

@@ -33,16 +33,10 @@ double RefEuler::step(double e) {
         i_ = candidate;
         return std::clamp(v, l_.lo, l_.hi);
     }
-    if (v > l_.hi) {
-        i_ = std::min(candidate, std::max(i_, l_.hi - p));
-        return l_.hi;
-    }
-    if (v < l_.lo) {
-        i_ = std::max(candidate, std::min(i_, l_.lo - p));
-        return l_.lo;
-    }
-    i_ = candidate;
-    return v;
+    // back-calculation onto the limit: the sum is re-set so that P + D + I is the actuator's output
+    const double u = std::clamp(v, l_.lo, l_.hi);
+    i_ = u == v ? candidate : u - p;
+    return u;
 }
 
 double RefRecursive::step(double e) {

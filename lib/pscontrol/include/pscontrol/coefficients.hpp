@@ -3,7 +3,8 @@
 // the nearest Q16 step: terms are formed in Q24 (each within 2^-25), summed (at most 4 half-steps of Q24
 // in b1 = 2 Ki' - 2 Kd'), then rounded once to Q16, so the worst-case error of any coefficient is
 // 0.5 * 2^-16 + 2 * 2^-24 = 7.75e-6 absolute (docs/controllers.md; checked against a double-precision
-// reference in tests/unit/test_coefficients.cpp).
+// reference in tests/unit/test_coefficients.cpp). The kernel's PS and Euler coefficients are exact integer
+// sums of the rounded kp, ki, kd, so the law run is exactly the law with those three coefficients.
 #pragma once
 #include <stdint.h>
 
@@ -18,9 +19,11 @@ struct PsCoefficients {
     int32_t ki;
 };
 
-// Euler PI / PID, positional (Bengtsson eq. 8 and 9):
+// Euler PI / PID (Bengtsson eq. 8 and 9), positional as printed:
 //   u(n) = kp * e(n) + I(n) + kd * (e(n) - e(n-1)),   I(n) = I(n-1) + ki * e(n)
 //   kp = K_P, ki = K_P * T_s / T_I, kd = K_P * T_D / T_s  (kd = 0 for PI)
+// and run differenced (the same outputs while unsaturated; the anti-windup is the clamped past output,
+// which is the positional law with I re-set to u_clamped - P - D: see docs/controllers.md 2.2).
 struct EulerCoefficients {
     int32_t kp;
     int32_t ki;
@@ -40,41 +43,55 @@ struct RecursiveCoefficients {
 };
 
 enum class Algorithm : uint8_t { ps = 0, euler_pi, euler_pid, bilinear_pi, bilinear_pid };
-constexpr uint8_t kAlgorithmCount = 5;
 
-// All five laws in one shape, so that one controller object can switch between them at run time:
-//   ps:         k0 = kp, k1 = ki
-//   euler_*:    k0 = kp, k1 = ki, k2 = kd (0 for PI)
-//   bilinear_*: k0..k2 = b0..b2, a1, a2
+// The one form every law runs in (the controller's kernel, docs/controllers.md section 2.4):
+//   u(n) = a1 u(n-1) + a2 u(n-2) + b0 e(n) + b1 e(n-1) + b2 e(n-2),   u(n-1), u(n-2) the clamped outputs
+//   ps:           a1 1, b0 kp,            b1 ki - kp                    (the velocity form above)
+//   euler_pi/pid: a1 1, b0 kp + ki + kd,  b1 -(kp + 2 kd),  b2 kd      (eq. 8/9 differenced)
+//   bilinear_*:   the recursion's own coefficients
+// The PS form is the same integer sum as m(n-1) + kp (e - e1) + ki e1, so its outputs are unchanged.
 struct Coefficients {
-    int32_t k0;
-    int32_t k1;
-    int32_t k2;
+    int32_t b0;
+    int32_t b1;
+    int32_t b2;
     int8_t a1;
     int8_t a2;
 };
 
 Status design(Algorithm a, const ControllerParams& p, Coefficients& out);
+// ok when the set has the shape of law a (see check's comment), its recursion is stable and no
+// intermediate of an update can leave int32; otherwise the reason.
 Status check(Algorithm a, const Coefficients& c);
 
-inline Coefficients to_unified(const PsCoefficients& c) { return {c.kp, c.ki, 0, 0, 0}; }
-inline Coefficients to_unified(const EulerCoefficients& c) { return {c.kp, c.ki, c.kd, 0, 0}; }
+// The laws' own coefficient names, for host tools and tests (the firmware uses Coefficients only). The
+// conversions saturate to int32, so an absurd typed set is refused by check() instead of wrapping.
+namespace detail {
+inline int32_t sat32(int64_t v) {
+    return v > 2147483647 ? int32_t(2147483647) : v < -2147483647 ? int32_t(-2147483647) : int32_t(v);
+}
+}  // namespace detail
+inline Coefficients to_unified(const PsCoefficients& c) {
+    return {c.kp, detail::sat32(int64_t(c.ki) - c.kp), 0, 1, 0};
+}
+inline Coefficients to_unified(const EulerCoefficients& c) {
+    return {detail::sat32(int64_t(c.kp) + c.ki + c.kd), detail::sat32(-int64_t(c.kp) - 2 * int64_t(c.kd)), c.kd, 1,
+            0};
+}
 inline Coefficients to_unified(const RecursiveCoefficients& c) { return {c.b0, c.b1, c.b2, c.a1, c.a2}; }
-inline void from_unified(const Coefficients& c, PsCoefficients& t) { t = {c.k0, c.k1}; }
-inline void from_unified(const Coefficients& c, EulerCoefficients& t) { t = {c.k0, c.k1, c.k2}; }
-inline void from_unified(const Coefficients& c, RecursiveCoefficients& t) { t = {c.a1, c.a2, c.k0, c.k1, c.k2}; }
+inline void from_unified(const Coefficients& c, PsCoefficients& t) { t = {c.b0, c.b0 + c.b1}; }
+inline void from_unified(const Coefficients& c, EulerCoefficients& t) {
+    t = {-c.b1 - 2 * c.b2, c.b0 + c.b1 + c.b2, c.b2};
+}
+inline void from_unified(const Coefficients& c, RecursiveCoefficients& t) { t = {c.a1, c.a2, c.b0, c.b1, c.b2}; }
 
 // Each returns ok and writes `out`, or an error and leaves `out` untouched.
 Status design_ps(const ControllerParams& p, PsCoefficients& out);
 Status design_euler(const ControllerParams& p, bool with_derivative, EulerCoefficients& out);
 Status design_bilinear(const ControllerParams& p, bool with_derivative, RecursiveCoefficients& out);
 
-// Fixed-point headroom: ok when no intermediate of the law's update can leave int32 for any error in
-// +-kSignalMax and any output limits within +-kSignalMax.
-Status check_ps(const PsCoefficients& c);
-Status check_euler(const EulerCoefficients& c);
-// Also refuses recursions whose characteristic polynomial z^2 - a1 z - a2 has a root outside the unit
-// circle or a repeated root on it (the homogeneous solution would grow without bound).
+// check() for a recursion of any shape: besides the headroom, refuses a characteristic polynomial
+// z^2 - a1 z - a2 with a root outside the unit circle or a repeated root on it (the homogeneous
+// solution would grow without bound).
 Status check_recursive(const RecursiveCoefficients& c);
 
 }  // namespace pscontrol

@@ -8,20 +8,17 @@
 //   ctl.set_mode(pscontrol::Mode::automatic);
 //   every T_v:  u = ctl.update(w_counts, y_counts);                        // apply u to the PWM
 //
-// The laws (Q16 state, see fixed_point.hpp and coefficients.hpp):
+// The laws (Q16 state, see fixed_point.hpp and coefficients.hpp), as printed in the papers:
 //   ps           m(n) = m(n-1) + kp (e(n) - e(n-1)) + ki e(n-1)           Chamraz eq. 4, velocity form
 //   euler_pi/pid u(n) = kp e(n) + I(n) + kd (e(n) - e(n-1)), I += ki e(n)  Bengtsson eq. 8 / 9
 //   bilinear_*   u(n) = a1 u(n-1) + a2 u(n-2) + b0 e(n) + b1 e(n-1) + b2 e(n-2)   eq. 20 / 21
+// All five run in one kernel, the last form (the PS and Euler laws differenced: coefficients.hpp), so
+// one short piece of code with three multiplies serves every law.
 //
-// Anti-reset-windup, tied to the actuator limits:
-//   ps, bilinear: the stored past outputs are the clamped ones (what the actuator did), so the state
-//                 never leaves [lo, hi] and the law leaves a limit as soon as the error asks for it.
-//   euler:        while saturated, the running sum may move away from the limit freely but towards it
-//                 only as far as needed to put the output exactly on the limit.
-// Bumpless transfer: in manual mode the law tracks the manual output and the error every sample. The
-// first automatic sample after a switch (or after a parameter, algorithm or limit change) outputs the
-// previous output unchanged and re-tracks; the law acts from the next sample on, so no K_P e step
-// appears. Switching to manual keeps the last automatic output as the manual output.
+// Anti-reset-windup, tied to the actuator limits: the stored past outputs are the clamped ones (what the
+// actuator did), so the state never leaves [lo, hi] and the law leaves a limit as soon as the error asks
+// for it. For the Euler laws this is the positional law whose running sum is re-set every saturated
+// sample to I = u_limit - P - D (back-calculation onto the limit); while unsaturated nothing differs.
 #pragma once
 #include <stdint.h>
 
@@ -49,7 +46,6 @@ public:
     int16_t update(int16_t w, int16_t y);
 
     int16_t output() const { return round_q16(out_); }
-    int32_t output_q16() const { return out_; }
     int16_t error() const { return e1_; }       // the error of the last sample
     int8_t saturation() const { return sat_; }  // +1 at the upper limit, -1 at the lower, 0 inside
     Mode mode() const { return mode_; }
@@ -58,16 +54,11 @@ public:
     const Coefficients& coefficients() const { return c_; }
 
 private:
-    void track(int16_t e);
-    int32_t step_ps(int16_t e);
-    int32_t step_euler(int16_t e);
-    int32_t step_recursive(int16_t e);
-
-    Coefficients c_{};
+    Coefficients c_{0, 0, 0, 1, 0};  // until configured: a PS with zero gains (holds the output)
     int32_t lo_ = 0;
     int32_t hi_ = kSignalMaxQ16;
-    int32_t out_ = 0;  // the output; also m(n-1) of the PS and u(n-1) of the recursive laws
-    int32_t s_ = 0;    // the running sum I (euler) or u(n-2) (recursive)
+    int32_t out_ = 0;  // the output u(n-1), clamped
+    int32_t u2_ = 0;   // u(n-2), clamped
     int16_t e1_ = 0, e2_ = 0;
     int16_t manual_ = 0;
     Algorithm alg_ = Algorithm::ps;

@@ -18,6 +18,9 @@ PsRef ps_coefficients(double kp, double ti, double ts);
 EulerRef euler_coefficients(double kp, double ti, double td, double ts, bool with_derivative);
 RecursiveRef bilinear_coefficients(double kp, double ti, double td, double ts, bool with_derivative);
 
+// Anti-windup (anti_windup = true): the PS and recursive laws store the clamped output as their state;
+// the Euler law re-sets its running sum while saturated to I = u_limit - P - D (back-calculation onto
+// the limit), which is what pscontrol's differenced Euler law does.
 // anti_windup = false gives the textbook law with the same output clamp but an unlimited state: the
 // baseline the ARW tests compare against.
 class RefPs {
