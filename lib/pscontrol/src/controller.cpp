@@ -26,7 +26,7 @@ Status Controller::set_limits(int16_t lo, int16_t hi) {
     lo_ = to_q16(lo);
     hi_ = to_q16(hi);
     out_ = clamp32(out_, lo_, hi_);
-    manual_ = clamp16(manual_, lo, hi);
+    set_manual_output(manual_);
     transfer_ = true;
     return Status::ok;
 }
@@ -38,11 +38,14 @@ void Controller::set_mode(Mode m) {
     mode_ = m;
 }
 
-void Controller::set_manual_output(int16_t m) { manual_ = clamp16(m, round_q16(lo_), round_q16(hi_)); }
+// lo_, hi_ are whole counts in Q16: the upper half is the count.
+void Controller::set_manual_output(int16_t m) {
+    manual_ = clamp16(m, int16_t(lo_ >> kFracBits), int16_t(hi_ >> kFracBits));
+}
 
 void Controller::reset(int16_t u0) {
-    out_ = clamp32(to_q16(clamp16(u0, int16_t(-kSignalMax), kSignalMax)), lo_, hi_);
-    manual_ = round_q16(out_);
+    set_manual_output(u0);
+    out_ = to_q16(manual_);
     u2_ = out_;
     e1_ = e2_ = 0;
     transfer_ = false;
