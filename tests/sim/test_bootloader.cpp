@@ -410,8 +410,11 @@ TEST(Bootloader, ATruncatedImageOverAnOlderApplicationStaysInTheBootloader) {
 
 TEST(Bootloader, APaddedImageStaysInTheBootloader) {
     const auto image = stk::read_hex(APP_HEX);
-    ASSERT_LT(image.size() % kPage + 40, kPage);  // the first padding stays inside the last page
-    for (size_t pad : {size_t(40), size_t(300)}) {
+    // the first padding stays inside the image's last page (up to 40 bytes of what is left of it; the
+    // image size moves with every change), the second spans pages
+    const size_t room = (kPage - image.size() % kPage) % kPage;
+    const size_t in_page = room ? std::min(room, size_t(40)) : size_t(40);
+    for (size_t pad : {in_page, size_t(300)}) {
         ProductBoard b("");
         auto padded = image;
         padded.resize(image.size() + pad, 0x00);  // e.g. objcopy --pad-to (gap fill 0)

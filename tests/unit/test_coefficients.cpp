@@ -148,6 +148,27 @@ TEST(IntegerDesign, RefusesGainsThatCouldOverflowAndKeepsTheOldSet) {
     EXPECT_EQ(ctl.configure({16000, 100000, 0, 1}), Status::gain_too_high);
 }
 
+TEST(IntegerDesign, EveryLawRefusesATermTooLargeToRepresent) {
+    // design() has no test of its own for a term at its 2^29 cap (K_I' or K_D' far beyond int32 in
+    // Q16): each law's kernel coefficients then sum to more than the headroom, so check() refuses.
+    const Algorithm all[] = {Algorithm::ps, Algorithm::euler_pi, Algorithm::euler_pid, Algorithm::bilinear_pi,
+                             Algorithm::bilinear_pid};
+    for (Algorithm a : all) {
+        Coefficients c{};
+        // K_I = 30 * 10 s / 1 ms = 3e5
+        EXPECT_EQ(design(a, {30000, 1, 0, 10000}, c), Status::gain_too_high) << int(a);
+        EXPECT_EQ(design(a, {1000, 1, 0, 10000}, c), Status::gain_too_high) << int(a);  // K_I = 1e4, K_P = 1
+    }
+    for (Algorithm a : {Algorithm::euler_pid, Algorithm::bilinear_pid}) {
+        Coefficients c{};
+        // K_D' = 2 K_P T_D / T_s = 2e5 and 200 (K_P = 1 and 0.001, T_D = 100 s, T_s = 1 ms)
+        EXPECT_EQ(design(a, {1000, 0, 100000, 1}, c), Status::gain_too_high) << int(a);
+        EXPECT_EQ(design(a, {1, 0, 100000, 1}, c), Status::gain_too_high) << int(a);
+        // just inside: |b0| + |b1| + |b2| = 28 for Euler kd = 7 (T_D = 7 s) and bilinear K_D' = 7 (3.5 s)
+        EXPECT_EQ(design(a, {1, 0, a == Algorithm::euler_pid ? 7000u : 3500u, 1}, c), Status::ok) << int(a);
+    }
+}
+
 TEST(IntegerDesign, BengtssonsOwnIntegersAreRefusedForATenBitActuator) {
     // Table 2's bilinear PI drives a 16-bit PWM from a 10-bit ADC; in this library's +-1024-count
     // scaling its gain of ~1500 would overflow, and set_coefficients says so instead of wrapping.

@@ -49,8 +49,9 @@ int32_t to_q16_from(int32_t v, uint8_t frac) {
     return (v + (int32_t(1) << (drop - 1))) >> drop;
 }
 
-// |q| added to a running sum; saturates at kHeadroom + 1 so the caller only compares.
-uint32_t add_abs(uint32_t sum, int32_t q) {
+// |q| added to a running sum; saturates at kHeadroom + 1 so the caller only compares. Out of line: three
+// inline copies cost 60 bytes more on the AVR.
+__attribute__((noinline)) uint32_t add_abs(uint32_t sum, int32_t q) {
     const uint32_t a = uint32_t(abs32(q));
     if (a > kHeadroom) return kHeadroom + 1;
     sum += a;
@@ -87,7 +88,10 @@ Status design(Algorithm a, const ControllerParams& p, Coefficients& out) {
     const int32_t kp = term(p.kp_milli, 1, 1, 24);                               // K_P, Q24
     const int32_t ki2 = p.ti_ms ? term(p.kp_milli, p.ts_ms, p.ti_ms, 23) : 0;     // Ki', Q24
     const int32_t kd2 = has_derivative(a) ? term(p.kp_milli, p.td_ms, p.ts_ms, 25) : 0;  // Kd', Q24
-    if (kp == kTermCap || ki2 == kTermCap || kd2 == kTermCap) return Status::gain_too_high;
+    // A capped term needs no test of its own: every law has a coefficient of at least that term's size
+    // (b0 holds K_P, K_I', K_D' with + signs, the Euler b1 and b2 hold kp and kd, and for the PS
+    // |b0| + |b1| >= ki), and the cap is above kHeadroom, so check() refuses the set; the sums of
+    // capped terms stay below 2^31.
     Coefficients c = {0, 0, 0, 1, 0};
     if (!is_recursive(a)) {
         // kp = K_P, ki = K_P T_s / T_I = 2 Ki', kd = K_P T_D / T_s = Kd' / 2, each rounded once; then
