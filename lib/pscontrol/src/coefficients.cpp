@@ -103,17 +103,17 @@ Status design(Algorithm a, const ControllerParams& p, Coefficients& out) {
         c.b2 = kd16;
         if (a == Algorithm::ps) c.b1 += ki16;
         else c.b0 += ki16;
-    } else if (!has_derivative(a)) {
-        // Eq. 20: b0 = Kp + Ki', b1 = -Kp + Ki'
-        c.b0 = to_q16_from(kp + ki2, 24);
-        c.b1 = to_q16_from(ki2 - kp, 24);
     } else {
+        // Eq. 20 (kd2 = 0): b0 = Kp + Ki', b1 = -Kp + Ki'
         // Eq. 21: b0 = Kp + Ki' + Kd', b1 = 2 Ki' - 2 Kd', b2 = -Kp + Ki' + Kd'
-        c.a1 = 0;
-        c.a2 = 1;
+        const bool pid = has_derivative(a);
         c.b0 = to_q16_from(kp + ki2 + kd2, 24);
-        c.b1 = to_q16_from(2 * (ki2 - kd2), 24);
-        c.b2 = to_q16_from(ki2 + kd2 - kp, 24);
+        c.b1 = to_q16_from(pid ? 2 * (ki2 - kd2) : ki2 - kp, 24);
+        if (pid) {
+            c.a1 = 0;
+            c.a2 = 1;
+            c.b2 = to_q16_from(ki2 + kd2 - kp, 24);
+        }
     }
     s = check(a, c);
     if (s == Status::ok) out = c;
