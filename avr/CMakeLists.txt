@@ -8,6 +8,8 @@ if(NOT FW_OUTPUT_DIR)
 endif()
 include(${PSC_ROOT}/cmake/avr-image.cmake)
 option(PSC_WERROR "Treat compiler warnings as errors" OFF)
+# The product device's build also writes its images under the plain names (pscontrol.hex, psboot.hex)
+option(PSC_PLAIN_NAMES "Copy this device's application and bootloader images to the plain names" OFF)
 if(PSC_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -63,32 +65,50 @@ if(AVR_MCU STREQUAL "atmega88")
   add_executable(harness_probe ${PSC_ROOT}/tests/sim/firmware/harness_probe.cpp)
   psc_avr_image(harness_probe)
 
-  # The application does not fit the ATmega88 (docs/firmware.md, "Target device"): it is compiled for
-  # the ATmega88 with every warning as an error (so it cannot rot there) and linked with enlarged memory
-  # regions only to measure it against the ATmega88 budget. Not an image.
+  # The ATmega88 size probe: the application compiled for the ATmega88 with every warning as an error
+  # (so it cannot rot there) and linked with enlarged memory regions, to measure it against the ATmega88
+  # budget whether it fits or not. Not an image. -gdwarf-2: debug sections only (the code is the same),
+  # whose line table cmake/module-sizes.cmake reads (cmake/avr-gcc.cmake).
   add_library(pscontrol_app OBJECT ${PSCONTROL_SOURCES})
   target_link_libraries(pscontrol_app PRIVATE pscontrol)
   target_compile_definitions(pscontrol_app PRIVATE PSC_BOOT_BYTES=${PSC_BOOT_BYTES})
   target_include_directories(pscontrol_app PRIVATE ${PSC_ROOT}/bootloader)
   add_custom_target(pscontrol_size_probe ALL
-    COMMAND ${CMAKE_CXX_COMPILER} -mmcu=${AVR_MCU} -Os -flto -mcall-prologues -Wl,--gc-sections
+    COMMAND ${CMAKE_CXX_COMPILER} -mmcu=${AVR_MCU} -Os -gdwarf-2 -flto -mcall-prologues -Wl,--gc-sections
             -Wl,--defsym=__TEXT_REGION_LENGTH__=32768 -Wl,--defsym=__DATA_REGION_LENGTH__=65280
+            -Wl,-Map=${FW_OUTPUT_DIR}/pscontrol-sizeprobe.map
             $<TARGET_OBJECTS:pscontrol_app> $<TARGET_FILE:pscontrol> -o ${FW_OUTPUT_DIR}/pscontrol-sizeprobe.elf
     COMMAND ${AVR_SIZE} ${FW_OUTPUT_DIR}/pscontrol-sizeprobe.elf
     COMMENT "pscontrol application: size against the ATmega88's 6 KB / 768 B budget (regions enlarged: not an image)"
     DEPENDS pscontrol_app pscontrol COMMAND_EXPAND_LISTS VERBATIM)
-else()
-  # The product: the application on the ATmega168 (16 KB flash, the ATmega88's pins and peripherals).
-  add_executable(pscontrol_fw ${PSCONTROL_SOURCES})
-  set_target_properties(pscontrol_fw PROPERTIES OUTPUT_NAME pscontrol)
+
+  # The ATmega88 product image, with the application limit (7104 B) enforced by the linker. Not part of
+  # `all`: the top-level build links it after this build when it fits, or always when
+  # PSC_REQUIRE_ATMEGA88_IMAGE is on (cmake/atmega88-image.cmake).
+  file(WRITE ${CMAKE_BINARY_DIR}/psc_app_limit.txt "${PSC_APP_LIMIT}\n")  # for the status line
+  add_executable(pscontrol_fw EXCLUDE_FROM_ALL ${PSCONTROL_SOURCES})
+  set_target_properties(pscontrol_fw PROPERTIES OUTPUT_NAME pscontrol-${AVR_MCU})
   target_link_libraries(pscontrol_fw PRIVATE pscontrol)
   psc_app_limits(pscontrol_fw)
   psc_avr_image(pscontrol_fw)
-  # The same with test hooks (test-hang: stops feeding the watchdog).
-  add_executable(pscontrol_fw_test ${PSCONTROL_SOURCES})
-  set_target_properties(pscontrol_fw_test PROPERTIES OUTPUT_NAME pscontrol_test)
-  target_compile_definitions(pscontrol_fw_test PRIVATE PSC_TEST_HOOKS=1)
-  target_link_libraries(pscontrol_fw_test PRIVATE pscontrol)
-  psc_app_limits(pscontrol_fw_test)
-  psc_avr_image(pscontrol_fw_test)
+else()
+  # The application on the ATmega168 / ATmega328P (16 / 32 KB flash, the ATmega88's pins and
+  # peripherals): build/fw/pscontrol-<mcu>.elf/.hex; the product device's also as pscontrol.elf/.hex.
+  add_executable(pscontrol_fw ${PSCONTROL_SOURCES})
+  set_target_properties(pscontrol_fw PROPERTIES OUTPUT_NAME pscontrol-${AVR_MCU})
+  if(PSC_PLAIN_NAMES)
+    set_target_properties(pscontrol_fw PROPERTIES PSC_PLAIN_NAME pscontrol)
+  endif()
+  target_link_libraries(pscontrol_fw PRIVATE pscontrol)
+  psc_app_limits(pscontrol_fw)
+  psc_avr_image(pscontrol_fw)
+  if(PSC_PLAIN_NAMES)
+    # The same with test hooks (test-hang: stops feeding the watchdog), for the product device only.
+    add_executable(pscontrol_fw_test ${PSCONTROL_SOURCES})
+    set_target_properties(pscontrol_fw_test PROPERTIES OUTPUT_NAME pscontrol_test)
+    target_compile_definitions(pscontrol_fw_test PRIVATE PSC_TEST_HOOKS=1)
+    target_link_libraries(pscontrol_fw_test PRIVATE pscontrol)
+    psc_app_limits(pscontrol_fw_test)
+    psc_avr_image(pscontrol_fw_test)
+  endif()
 endif()

@@ -14,7 +14,8 @@
 #define PSC_BOOT_BYTES 1024 /* BOOTSZ = 512 words */
 #endif
 
-#define BOOT_START (FLASHEND + 1 - PSC_BOOT_BYTES)   /* 0x1C00 (ATmega88), 0x3C00 (ATmega168) */
+/* FLASHEND - bytes + 1, not FLASHEND + 1 - bytes: 0x7FFF + 1 overflows the 16-bit int of avr-gcc */
+#define BOOT_START (FLASHEND - PSC_BOOT_BYTES + 1) /* 0x1C00 (ATmega88), 0x3C00 (ATmega168), 0x7C00 (ATmega328P) */
 #define BOOT_RECORD_ADDR (BOOT_START - SPM_PAGESIZE) /* the validity record's page */
 #define BOOT_APP_LIMIT BOOT_RECORD_ADDR              /* the application: [0, BOOT_APP_LIMIT) */
 

@@ -1,6 +1,7 @@
 # psc_avr_image(<target>): turn an AVR executable into build/fw/<name>.elf/.hex/.map plus an avr-size
 # report, and fail the build if the image links any soft-float routine (integer arithmetic only). Call it
-# after psc_app_limits() for an application (its descriptor is stamped here).
+# after psc_app_limits() for an application (its descriptor is stamped here), and after setting the
+# PSC_PLAIN_NAME property if the image is to be copied to a plain name as well.
 function(psc_avr_image target)
   get_target_property(_name ${target} OUTPUT_NAME)
   if(NOT _name)
@@ -28,4 +29,13 @@ function(psc_avr_image target)
             -DMCU=${AVR_MCU} -DREPORT=${_dir}/${_name}.size.txt
             -P ${PSC_ROOT}/cmake/check-avr-image.cmake
     VERBATIM)
+  # The product device's images also under the plain name (PSC_PLAIN_NAME: pscontrol, psboot): copies,
+  # so that both names always hold the same bytes.
+  get_target_property(_plain ${target} PSC_PLAIN_NAME)
+  if(_plain)
+    foreach(_ext elf hex map size.txt)
+      add_custom_command(TARGET ${target} POST_BUILD
+        COMMAND ${CMAKE_COMMAND} -E copy ${_dir}/${_name}.${_ext} ${_dir}/${_plain}.${_ext} VERBATIM)
+    endforeach()
+  endif()
 endfunction()

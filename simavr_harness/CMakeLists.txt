@@ -12,6 +12,7 @@ find_package(Threads REQUIRED)
 add_library(pssim STATIC
   src/adc_feed.cpp
   src/board.cpp
+  src/device_facts.cpp
   src/eeprom.cpp
   src/fuse_reads.cpp
   src/fuses.cpp

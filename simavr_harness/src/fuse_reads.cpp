@@ -5,14 +5,12 @@
 namespace pssim {
 
 namespace {
-constexpr uint16_t kSpmcsr = 0x57;  // data address on the ATmega88/168/328p
-constexpr uint8_t kSpmen = 0x01, kPgers = 0x02, kPgwrt = 0x04, kBlbset = 0x08, kRwwsre = 0x10;
 constexpr uint16_t kZl = 30, kZh = 31;
 }  // namespace
 
 Simulator::FuseReads::FuseReads(Simulator& sim) : sim_(sim) {
     avr_t* avr = sim.avr_;
-    auto& w = avr->io[AVR_DATA_TO_IO(kSpmcsr)].w;
+    auto& w = avr->io[AVR_DATA_TO_IO(sim.device().spmcsr)].w;
     chained_ = w.c;
     chained_param_ = w.param;
     // avr_register_io_write refuses (aborts) a second handler; wrapping the first keeps simavr's.
@@ -24,7 +22,8 @@ void Simulator::FuseReads::on_spmcsr_write(avr_t* avr, avr_io_addr_t addr, uint8
     auto* self = static_cast<FuseReads*>(param);
     if (self->chained_) self->chained_(avr, addr, v, self->chained_param_);
     else avr->data[addr] = v;
-    if ((v & (kSpmen | kPgers | kPgwrt | kBlbset | kRwwsre)) != (kSpmen | kBlbset)) return;
+    const DeviceFacts& d = self->sim_.device();
+    if ((v & (d.spmen | d.pgers | d.pgwrt | d.blbset | d.rwwsre)) != (d.spmen | d.blbset)) return;
     // Inside the write avr->pc and avr->cycle are still those of the writing instruction: OUT takes one
     // cycle, STS (avr-libc's boot_lock_fuse_bits_get) and ST two. The LPM may start up to three cycles
     // after it ends (the datasheet's "within three CPU cycles", read generously).

@@ -27,18 +27,15 @@ namespace pssim {
 
 namespace {
 
-constexpr uint16_t kMcusr = 0x54;
-constexpr uint16_t kSramStart = 0x100, kRamEnd = 0x4FF;
-constexpr uint16_t kSpl = 0x5D, kSph = 0x5E;
-constexpr uint16_t kSpmcsr = 0x57;
-constexpr uint8_t kBlbset = 0x08;
-
 // simavr's messages: warnings and errors to stderr (the default level hides them), chatter dropped.
 void logger(avr_t* avr, const int level, const char* format, va_list ap) {
     if (level > LOG_WARNING) return;
     // simavr warns when SPMEN expires without an SPM; after BLBSET | SPMEN that is a fuse or lock read,
     // which is how the hardware works (BLBSET is still set then: simavr clears SPMEN only)
-    if (avr && std::strstr(format, "SPM not received") && (avr->data[kSpmcsr] & kBlbset)) return;
+    if (avr && std::strstr(format, "SPM not received")) {
+        const DeviceFacts d = device_facts(avr);
+        if (avr->data[d.spmcsr] & d.blbset) return;
+    }
     std::fputs("simavr: ", stderr);
     std::vfprintf(stderr, format, ap);
 }
@@ -189,6 +186,8 @@ Simulator::Simulator(uint32_t frequency_hz, const std::string& mcu) : frequency_
     avr_ = avr_make_mcu_by_name(mcu.c_str());
     if (!avr_) throw std::runtime_error("libsimavr has no " + mcu + " core");
     avr_init(avr_);
+    device_ = device_facts(avr_);
+    device_.mcu = mcu;  // simavr names some cores differently ("atmega328" for the atmega328p)
     avr_->frequency = frequency_;
     avr_->vcc = avr_->avcc = avr_->aref = 5000;  // mV; simavr would silently use 3.3 V
     avr_->log = LOG_WARNING;
@@ -231,7 +230,7 @@ void Simulator::load_image(const std::string& path, bool bootloader) {
         if (!bootloader) {
             // the stack may grow down to _end, the end of .data, .bss and .noinit
             const uint32_t end = elf_symbol(path, "_end");
-            bss_end_ = end ? uint16_t(end & 0xFFFF) : uint16_t(kSramStart + fw->datasize + fw->bsssize);
+            bss_end_ = end ? uint16_t(end & 0xFFFF) : uint16_t(device_.sram_start + fw->datasize + fw->bsssize);
         }
         return;
     }
@@ -263,8 +262,8 @@ void Simulator::load_bootloader(const std::string& path) { load_image(path, true
 
 void Simulator::power_on() {
     avr_reset(avr_);
-    for (uint16_t a = kSramStart; a <= kRamEnd; ++a) avr_->data[a] = kSramPattern;
-    avr_->data[kMcusr] = 0x01;  // PORF
+    for (uint32_t a = device_.sram_start; a <= device_.ramend; ++a) avr_->data[a] = kSramPattern;
+    avr_->data[device_.mcusr] = device_.porf;
     avr_->reset_pc = boot_address_;
     avr_->pc = boot_address_;
     lowest_sp_ = 0xFFFF;
@@ -272,7 +271,7 @@ void Simulator::power_on() {
 
 void Simulator::external_reset() {
     avr_reset(avr_);
-    avr_->data[kMcusr] = 0x02;  // EXTRF
+    avr_->data[device_.mcusr] = device_.extrf;
     avr_->reset_pc = boot_address_;
     avr_->pc = boot_address_;
 }
@@ -325,8 +324,8 @@ void Simulator::at_cycle(uint64_t cycle, std::function<void()> fn) {
 // high-water mark is the exact figure. A prologue writes SPH and SPL in two instructions, so a single
 // reading can be inconsistent: a value counts only when three consecutive readings agree.
 void Simulator::watch_stack() {
-    const uint16_t sp = uint16_t(avr_->data[kSpl] | (avr_->data[kSph] << 8));
-    if (bss_end_ && sp < kSramStart && overflow_reported_) {
+    const uint16_t sp = uint16_t(avr_->data[device_.spl] | (avr_->data[device_.sph] << 8));
+    if (bss_end_ && sp < device_.sram_start && overflow_reported_) {
         // Into I/O space and the registers: simavr would go on and, once SP wraps, write outside its
         // own memory. Stop the AVR here.
         warn("stack overflow reached I/O space: the simulation is stopped");
@@ -353,9 +352,10 @@ StackReport Simulator::stack_report() const {
     r.bss_end = bss_end_;
     r.lowest_sp = lowest_sp_;
     r.overflowed = overflow_reported_;
-    uint16_t a = bss_end_ ? bss_end_ : kSramStart;
-    while (a <= kRamEnd && avr_->data[a] == kSramPattern) ++a;
-    r.high_water = a;
+    r.ramend = device_.ramend;
+    uint32_t a = bss_end_ ? bss_end_ : device_.sram_start;
+    while (a <= device_.ramend && avr_->data[a] == kSramPattern) ++a;
+    r.high_water = uint16_t(a);
     return r;
 }
 
@@ -381,7 +381,7 @@ bool Simulator::run_until_cycle(uint64_t cycle) {
         // up to 1000 cycles per avr_run (2.6x faster than one instruction per call); one instruction
         // per call while profiling, and once the stack is within 32 bytes of .bss (so that a runaway
         // stack is caught before simavr lets SP wrap around)
-        const uint16_t sp = uint16_t(avr_->data[kSpl] | (avr_->data[kSph] << 8));
+        const uint16_t sp = uint16_t(avr_->data[device_.spl] | (avr_->data[device_.sph] << 8));
         const bool close = bss_end_ && sp < bss_end_ + 32;
         // right after SPMCSR = BLBSET | SPMEN: one instruction at a time, an LPM reads a fuse byte
         const bool fuse_window = fuse_reads_->window_open();

@@ -1,5 +1,5 @@
 # Harness tests: plants against closed forms; the harness with the probe image in simavr; the CLI.
-add_executable(sim_tests test_plants.cpp test_harness.cpp test_pssim_cli.cpp test_bootloader.cpp)
+add_executable(sim_tests test_plants.cpp test_harness.cpp test_pssim_cli.cpp test_bootloader.cpp test_devices.cpp)
 target_link_libraries(sim_tests PRIVATE pssim GTest::gtest_main)
 target_include_directories(sim_tests PRIVATE ../support ${CMAKE_SOURCE_DIR}/bootloader)  # boot_format.h
 target_compile_definitions(sim_tests PRIVATE PROBE_ELF="${FW_OUTPUT_DIR}/harness_probe.elf"
@@ -8,7 +8,8 @@ target_compile_definitions(sim_tests PRIVATE PROBE_ELF="${FW_OUTPUT_DIR}/harness
                                              BOOT_M88_HEX="${FW_OUTPUT_DIR}/psboot-atmega88.hex"
                                              BOOT_HEX="${FW_OUTPUT_DIR}/psboot.hex"
                                              APP_HEX="${FW_OUTPUT_DIR}/pscontrol.hex"
-                                             APP_TEST_HEX="${FW_OUTPUT_DIR}/pscontrol_test.hex")
+                                             APP_TEST_HEX="${FW_OUTPUT_DIR}/pscontrol_test.hex"
+                                             FW_DIR="${FW_OUTPUT_DIR}")
 add_dependencies(sim_tests avr_images avr_app_images pssim_cli)
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 30)
 
@@ -39,6 +40,14 @@ foreach(_case fresh running interrupted bootsection truncated holed)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/avrdude_upload.sh ${_case} $<TARGET_FILE:pssim_cli>
             ${FW_OUTPUT_DIR}/psboot.hex ${FW_OUTPUT_DIR}/pscontrol.hex)
   set_tests_properties(avrdude_upload_${_case} PROPERTIES TIMEOUT 150)
+endforeach()
+# ... and an upload of each device's own image with its own psboot, -p m168 / -p m328p (the fresh case:
+# upload, verify, the closed loop, EEPROM, on the device's pssim core)
+foreach(_mcu atmega168 atmega328p)
+  add_test(NAME avrdude_upload_${_mcu}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/avrdude_upload.sh fresh $<TARGET_FILE:pssim_cli>
+            ${FW_OUTPUT_DIR}/psboot-${_mcu}.hex ${FW_OUTPUT_DIR}/pscontrol-${_mcu}.hex ${_mcu})
+  set_tests_properties(avrdude_upload_${_mcu} PROPERTIES TIMEOUT 150)
 endforeach()
 add_test(NAME avrdude_upload_atmega88
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/avrdude_upload.sh atmega88 $<TARGET_FILE:pssim_cli>

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The real avrdude (Debian's 7.1, -c arduino) against psboot in pssim over the pseudo-terminal, in real time.
-# Usage: avrdude_upload.sh CASE PSSIM BOOT_HEX APP_HEX
+# Usage: avrdude_upload.sh CASE PSSIM BOOT_HEX APP_HEX [MCU]
+#   MCU: atmega168 (default) or atmega328p: the device pssim simulates and avrdude's -p (m168, m328p);
+#               BOOT_HEX and APP_HEX must be built for it (psboot-<mcu>.hex, pscontrol-<mcu>.hex)
 #   fresh       empty flash: upload + verify, the application then holds the closed loop; EEPROM write and
 #               read-back; the signature
 #   running     the application runs: upload without a reset (its STK500 sync detector)
@@ -11,7 +13,12 @@
 #               the end (its descriptor), which stays listening; the whole image afterwards starts
 #   holed       APP_HEX without the records of one 128-byte page: avrdude skips that page, psboot refuses
 set -euo pipefail
-case_=$1 pssim=$2 boot=$3 app=$4
+case_=$1 pssim=$2 boot=$3 app=$4 mcu=${5:-atmega168}
+case $mcu in  # avrdude's part and the signature psboot must answer (the datasheet)
+atmega168) part=m168 signature=0x1e9406 ;;
+atmega328p) part=m328p signature=0x1e950f ;;
+*) echo "unknown MCU $mcu"; exit 2 ;;
+esac
 work=$(mktemp -d)
 link=$work/board
 sim_pid=
@@ -25,13 +32,13 @@ trap cleanup EXIT
 # pssim with the bootloader (and the application preloaded if given), -v: every line the firmware sends
 start_sim() {
     local firmware=$1
-    "$pssim" --firmware "$firmware" --bootloader "$boot" --pty "$link" --duration 120 -v >"$work/sim.log" 2>&1 &
+    "$pssim" --mcu "$mcu" --firmware "$firmware" --bootloader "$boot" --pty "$link" --duration 120 -v >"$work/sim.log" 2>&1 &
     sim_pid=$!
     for _ in $(seq 100); do [ -e "$link" ] && break; sleep 0.1; done
     [ -e "$link" ] || { echo "no pty link"; cat "$work/sim.log"; exit 1; }
 }
 avrdude_() {  # avrdude never gives up on a dead pty (docs/simulation.md): always under timeout
-    timeout 60 avrdude -c arduino -p m168 -P "$link" -b 38400 "$@" 2>&1 | grep -v TIOCMGET | tee -a "$work/avrdude.log"
+    timeout 60 avrdude -c arduino -p "$part" -P "$link" -b 38400 "$@" 2>&1 | grep -v TIOCMGET | tee -a "$work/avrdude.log"
     return "${PIPESTATUS[0]}"
 }
 # The application runs if it answers `status` (the bootloader answers text with STK500 NOSYNC bytes). Its
@@ -50,7 +57,7 @@ hex_line() {  # an Intel HEX data record: hex_line ADDRESS BYTE... (hex)
 }
 # psboot answers: avrdude reads the signature (after app_running said no application runs, so that this
 # is not the application resetting into the bootloader)
-bootloader_answers() { avrdude_ 2>&1 | grep -q "device signature = 0x1e9406"; }
+bootloader_answers() { avrdude_ 2>&1 | grep -q "device signature = $signature"; }
 # An upload that psboot must refuse at its end: avrdude writes and verifies it (its exit status is 0:
 # it ignores the answer to leaving programming mode) and prints psboot's FAILED; the board stays in
 # psboot; the whole image afterwards is accepted and starts.
@@ -76,7 +83,7 @@ fresh)
     start_sim none
     avrdude_ -U flash:w:"$app":i
     grep -q "bytes of flash verified" "$work/avrdude.log" || { echo "FAIL: not verified"; exit 1; }
-    grep -q "device signature = 0x1e9406" "$work/avrdude.log" || { echo "FAIL: signature"; exit 1; }
+    grep -q "device signature = $signature" "$work/avrdude.log" || { echo "FAIL: signature"; exit 1; }
     wait_app 5
     # the closed loop: the RC follows a 2.5 V setpoint
     ask "set w 2.5" >/dev/null
@@ -104,7 +111,7 @@ running)
     ;;
 interrupted)
     start_sim none
-    (timeout -s KILL 2.5 avrdude -c arduino -p m168 -P "$link" -b 38400 -U flash:w:"$app":i >"$work/killed.log" 2>&1) || true
+    (timeout -s KILL 2.5 avrdude -c arduino -p "$part" -P "$link" -b 38400 -U flash:w:"$app":i >"$work/killed.log" 2>&1) || true
     grep -q "Writing" "$work/killed.log" || { echo "FAIL: avrdude was not writing when it was killed"; cat "$work/killed.log"; exit 1; }
     if grep -q "bytes of flash written" "$work/killed.log"; then echo "FAIL: the upload finished before the kill"; exit 1; fi
     sleep 3  # the bootloader's listening would have timed out by now

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "pssim/device_facts.hpp"
 #include "pssim/fuses.hpp"
 
 struct avr_t;
@@ -39,7 +40,7 @@ enum class ResetKind { power_on, external, watchdog };
 
 struct StackReport {
     uint16_t bss_end = 0;       // first free SRAM byte after .data/.bss (data-space address)
-    uint16_t ramend = 0x4FF;
+    uint16_t ramend = 0;        // the device's RAMEND (DeviceFacts): 0x4FF (ATmega88/168), 0x8FF (ATmega328P)
     uint16_t lowest_sp = 0;     // the lowest SP the watch saw
     uint16_t high_water = 0;    // lowest SRAM address the stack wrote to (from the paint)
     int free_bytes() const { return int(high_water) - int(bss_end); }
@@ -87,6 +88,8 @@ public:
     uint64_t seconds_to_cycles(double s) const { return uint64_t(s * frequency_ + 0.5); }
     uint32_t frequency() const { return frequency_; }
     uint32_t flash_size() const;
+    // SRAM, register addresses and bits of the simulated device, from libsimavr (device_facts.hpp).
+    const DeviceFacts& device() const { return device_; }
 
     // Real-time pacing for interactive clients: simulated time follows wall time x speed (0 = off).
     void set_realtime(double speed) { realtime_speed_ = speed; }
@@ -137,6 +140,7 @@ private:
     std::vector<std::unique_ptr<Timer>> timers_;
     std::unique_ptr<ResetHook> hook_;
     std::unique_ptr<FuseReads> fuse_reads_;
+    DeviceFacts device_;
     Fuses fuses_;
     std::vector<std::string> warnings_;
     std::function<void(uint32_t, uint64_t)> instruction_hook_;
