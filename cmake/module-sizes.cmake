@@ -11,8 +11,9 @@ cmake_minimum_required(VERSION 3.16)  # IN_LIST, math(EXPR) of hex numbers
 #  - the LTO output's line table (the AVR objects are compiled with -gdwarf-2, which adds debug sections
 #    and changes no code byte; avr-gcc 5.4's default DWARF version leaves LTO output without lines):
 #    every instruction counts for the source file of its line, also where LTO inlined it into another
-#    module's function. LTO bytes outside any line (the PSTR strings and PROGMEM tables, alignment) are
-#    "(LTO: strings, tables, no line)".
+#    module's function;
+#  - the strings and tables (no line rows) by name, for the one source file that names them. The rest
+#    (.data initial values, alignment, names no single file claims) is "(LTO: strings, tables, no line)".
 # flash = .text + .data (the initial values are stored in flash); RAM (.data + .bss + .noinit) only as a
 # total: the line table says nothing about variables.
 get_filename_component(_dir ${ELF} DIRECTORY)
@@ -145,7 +146,9 @@ execute_process(COMMAND ${_objdump} --dwarf=decodedline ${ELF} OUTPUT_VARIABLE _
 if(NOT _rc EQUAL 0)
   message(FATAL_ERROR "avr-objdump --dwarf=decodedline failed on ${ELF}")
 endif()
-# headers "/path/file.cpp:" (the file of the rows after it), rows "file.cpp  LINE  0xADDR"
+# headers "/path/file.cpp:" (the file of the rows after it), rows "file.cpp  LINE  0xADDR"; every
+# newline doubled so that a header's match does not eat the newline its first row starts with
+string(REPLACE "\n" "\n\n" _dl "${_dl}")
 string(REGEX MATCHALL "\n(CU: )?/[^\n]+:\n|\n[^ \n]+ +[0-9]+ +0x[0-9a-f]+" _items "${_dl}")
 set(_rows "")
 set(_cur "")
@@ -204,6 +207,110 @@ foreach(_r IN LISTS _rows ITEMS "999999999|")
   endwhile()
   set(_prev "${_file}")
   set(_prev_addr ${_addr})
+endforeach()
+# ---- strings and tables (PSTR, PROGMEM): no line rows; by name ----
+# A flash variable of the LTO output (a symbol that holds no line row) is counted for the one source file
+# that names it: a table `kEventNames` for the file that mentions kEventNames, a PSTR literal
+# `run(char*)::__c_3` for the file that defines a function run(. A name found in no file or in several
+# stays in "(LTO: strings, tables, no line)".
+file(GLOB_RECURSE _sources ${ROOT}/avr/*.cpp ${ROOT}/avr/*.hpp ${ROOT}/avr/*.h ${ROOT}/lib/pscontrol/src/*.cpp
+     ${ROOT}/lib/pscontrol/include/*.hpp)
+list(FILTER _sources EXCLUDE REGEX "/avr/(tests|bench)/")
+set(_srcvars "")
+foreach(_f IN LISTS _sources)
+  string(MAKE_C_IDENTIFIER "${_f}" _fk)
+  file(READ ${_f} _src_${_fk})
+  list(APPEND _srcvars ${_fk})
+  set(_path_${_fk} ${_f})
+endforeach()
+set(_rowaddrs "")
+foreach(_r IN LISTS _rows)
+  string(REGEX MATCH "^([0-9]+)" _x "${_r}")
+  list(APPEND _rowaddrs ${CMAKE_MATCH_1})
+endforeach()
+execute_process(COMMAND ${NM} -S -C --defined-only ${ELF} OUTPUT_VARIABLE _dsyms)
+string(REGEX MATCHALL "[0-9a-f]+ [0-9a-f]+ [tTdD] [^\n]+" _dlines "${_dsyms}")
+set(_dseen "")
+foreach(_l IN LISTS _dlines)
+  if(NOT _l MATCHES "^([0-9a-f]+) ([0-9a-f]+) [tTdD] (.+)$")
+    continue()
+  endif()
+  set(_nm "${CMAKE_MATCH_3}")
+  math(EXPR _addr "0x${CMAKE_MATCH_1}")
+  math(EXPR _size "0x${CMAKE_MATCH_2}")
+  # in the LTO output, and not code: no line row inside it
+  set(_in FALSE)
+  foreach(_r IN LISTS _lto_ranges)
+    string(REPLACE "-" ";" _r "${_r}")
+    list(GET _r 0 _a)
+    list(GET _r 1 _b)
+    if(_addr GREATER_EQUAL _a AND _addr LESS _b)
+      set(_in TRUE)
+      break()
+    endif()
+  endforeach()
+  if(NOT _in OR _size EQUAL 0)
+    continue()
+  endif()
+  math(EXPR _k "100000000 + ${_addr}")
+  math(EXPR _ke "100000000 + ${_addr} + ${_size}")
+  set(_code FALSE)
+  foreach(_ra IN LISTS _rowaddrs)
+    if(_ra GREATER_EQUAL _k AND _ra LESS _ke)
+      set(_code TRUE)
+      break()
+    endif()
+  endforeach()
+  if(_code)
+    continue()
+  endif()
+  if("${_addr}" IN_LIST _dseen)
+    continue()  # an alias, already counted
+  endif()
+  list(APPEND _dseen ${_addr})
+  string(REPLACE "(anonymous namespace)::" "" _nm "${_nm}")
+  string(REGEX REPLACE " \\[clone [^]]*\\]" "" _nm "${_nm}")
+  string(REGEX REPLACE "(\\.(lto_priv|constprop|isra|part)\\.[0-9]+)+$" "" _nm "${_nm}")
+  if(_nm MATCHES "^_Z.*[^0-9]([0-9]+)([A-Za-z_][A-Za-z0-9_]*)E$")  # still mangled (a clone's suffix)
+    string(LENGTH "${CMAKE_MATCH_2}" _len)
+    if(_len EQUAL CMAKE_MATCH_1)
+      set(_nm "${CMAKE_MATCH_2}")
+    endif()
+  endif()
+  set(_owner "")
+  if(_nm MATCHES "^(.*)::__c(_[0-9]+)?$")  # a PSTR literal in a function
+    set(_owner "${CMAKE_MATCH_1}")
+  elseif(_nm MATCHES "^[^(]*\\(.*\\)$")  # a function without line rows
+    set(_owner "${_nm}")
+  endif()
+  if(NOT _owner STREQUAL "")
+    # the file that defines the function
+    string(REGEX REPLACE "\\(.*$" "" _fn "${_owner}")
+    string(REGEX REPLACE "^.*::" "" _fn "${_fn}")
+    set(_re "[^A-Za-z0-9_]${_fn} *\\([^;]*\\) *(const *)?\\{")
+  else()
+    string(REGEX REPLACE "^.*::" "" _fn "${_nm}")
+    set(_re "[^A-Za-z0-9_]${_fn}[^A-Za-z0-9_]")
+  endif()
+  if(NOT _fn MATCHES "^[A-Za-z_][A-Za-z0-9_]*$")
+    continue()
+  endif()
+  set(_found "")
+  foreach(_fk IN LISTS _srcvars)
+    if(_src_${_fk} MATCHES "${_re}")
+      list(APPEND _found ${_path_${_fk}})
+    endif()
+  endforeach()
+  list(LENGTH _found _nfound)
+  if(NOT _nfound EQUAL 1)
+    if(DEFINED ENV{PSC_MODULES_DEBUG})
+      message("unattributed: ${_size} B ${_nm} (${_fn}: ${_nfound} files)")
+    endif()
+    continue()
+  endif()
+  _module_of_source("${_found}" _mod)
+  _add("${_mod}" text ${_size})
+  math(EXPR _lto_text "${_lto_text} - ${_size}")
 endforeach()
 _add("(LTO: strings, tables, no line)" text ${_lto_text})
 _add("(LTO: strings, tables, no line)" data ${_lto_data})

@@ -1,6 +1,6 @@
 # cmake/module-sizes.cmake on an image: its rows add up to avr-size's text + data (within the linker's
-# alignment fill of 2 B), every module of the application appears with bytes, and the non-LTO parts
-# come out at their map sizes. Inputs: ELF SIZE NM ROOT.
+# alignment fill of 2 B), every module of the application appears with bytes, the image descriptor is its
+# 8 bytes, and at most 256 B stay unattributed. Inputs: ELF SIZE NM ROOT.
 execute_process(COMMAND ${CMAKE_COMMAND} -DELF=${ELF} -DNM=${NM} -DROOT=${ROOT} -P ${ROOT}/cmake/module-sizes.cmake
                 OUTPUT_VARIABLE _out ERROR_VARIABLE _out RESULT_VARIABLE _rc)
 if(NOT _rc EQUAL 0)
@@ -40,5 +40,10 @@ foreach(_m app/shell app/store app/control app/event_log drivers/uart drivers/ad
 endforeach()
 if(NOT _t MATCHES "\n  image descriptor +8\n")
   message(FATAL_ERROR "FAIL: the image descriptor is 8 bytes:\n${_t}")
+endif()
+# nearly every byte has a module: what stays unattributed is the .data initial values and alignment (a
+# line-table reader that drops rows leaves kilobytes here)
+if(_t MATCHES "\n  \\(LTO: strings, tables, no line\\) +([0-9]+)\n" AND CMAKE_MATCH_1 GREATER 256)
+  message(FATAL_ERROR "FAIL: ${CMAKE_MATCH_1} B not attributed to a module:\n${_t}")
 endif()
 message("PASS: ${_total} of ${_flash} B attributed\n${_t}")
