@@ -7,6 +7,11 @@ if(NOT FW_OUTPUT_DIR)
   set(FW_OUTPUT_DIR ${CMAKE_BINARY_DIR}/fw)
 endif()
 include(${PSC_ROOT}/cmake/avr-image.cmake)
+# -gdwarf-2 (debug sections only, the code is the same): the LTO output's line table attributes the bytes
+# per module (cmake/module-sizes.cmake). Set here, not in the toolchain file, whose flags a build tree
+# caches at its first configure: an existing tree would never get it.
+add_compile_options(-gdwarf-2)
+add_link_options(-gdwarf-2)
 option(PSC_WERROR "Treat compiler warnings as errors" OFF)
 # The product device's build also writes its images under the plain names (pscontrol.hex, psboot.hex)
 option(PSC_PLAIN_NAMES "Copy this device's application and bootloader images to the plain names" OFF)

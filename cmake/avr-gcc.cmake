@@ -20,12 +20,11 @@ set(AVR_F_CPU 8000000UL CACHE STRING "CPU clock in Hz (MiniMEXLE internal RC)")
 
 # C++14, -Os, no exceptions / RTTI / heap / libstdc++ (avr-gcc ships none). -Werror comes from
 # PSC_WERROR (avr/CMakeLists.txt), on in CI and the developers' presets.
-# -flto and -mcall-prologues: the whole image must fit 6 KB next to the bootloader. -gdwarf-2 only adds
-# debug sections to the ELF (not to the code or the .hex): cmake/module-sizes.cmake reads the line table
-# to attribute each instruction of the LTO output to its source file (with avr-gcc 5.4's default DWARF
-# version the LTO output has no line table).
-set(_avr_common "-mmcu=${AVR_MCU} -DF_CPU=${AVR_F_CPU} -Os -gdwarf-2 -Wall -Wextra -ffunction-sections -fdata-sections -flto -mcall-prologues")
+# -flto and -mcall-prologues: the whole image must fit 6 KB next to the bootloader. -gdwarf-2 (for the
+# bytes-per-module table) is added in avr/CMakeLists.txt: with avr-gcc 5.4's default DWARF version the
+# LTO output has no line table, and flags set here are cached by a tree at its first configure.
+set(_avr_common "-mmcu=${AVR_MCU} -DF_CPU=${AVR_F_CPU} -Os -Wall -Wextra -ffunction-sections -fdata-sections -flto -mcall-prologues")
 set(CMAKE_C_FLAGS_INIT "${_avr_common} -std=gnu11")
 set(CMAKE_CXX_FLAGS_INIT "${_avr_common} -std=gnu++14 -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit")
 set(CMAKE_ASM_FLAGS_INIT "-mmcu=${AVR_MCU} -x assembler-with-cpp")
-set(CMAKE_EXE_LINKER_FLAGS_INIT "-mmcu=${AVR_MCU} -Os -gdwarf-2 -flto -mcall-prologues -Wl,--gc-sections")
+set(CMAKE_EXE_LINKER_FLAGS_INIT "-mmcu=${AVR_MCU} -Os -flto -mcall-prologues -Wl,--gc-sections")

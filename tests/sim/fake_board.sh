@@ -11,14 +11,17 @@
 set -u
 behaviour=$1 log=$2
 : >"$log"
-n=100 logging=0 lost_log_off=0 mode=auto m=0.000
+n=100 logging=0 lost_log_off=0 mode=auto m=0.000 pending=
 data_line() { echo "n:$n,w:1000,y:1000,m:1000,e:0,mode:1,sat:0"; }
 while :; do
     case $behaviour in
     chatter) echo "chatter $n"; n=$((n + 1)); sleep 0.05; continue ;;
     chatter-data) data_line; n=$((n + 1)); sleep 0.05; continue ;;
     esac
-    if ! IFS= read -r -t 0.11 line; then  # a sample period without a command (psctl writes whole lines)
+    # a sample period without a whole command. Under load a timeout can fall inside a line: bash keeps
+    # the part that arrived in `chunk`, and it is the start of the next line, not a line of its own.
+    if ! IFS= read -r -t 0.11 chunk; then
+        pending+=$chunk
         if [ "$logging" = 1 ]; then
             data_line
             n=$((n + 1))
@@ -26,6 +29,7 @@ while :; do
         fi
         continue
     fi
+    line=$pending$chunk pending=
     line=${line%$'\r'}
     [ -n "$line" ] || continue
     echo "$line" >>"$log"
