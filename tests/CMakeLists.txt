@@ -12,6 +12,7 @@ add_executable(unit_tests
   unit/test_psctl_offline_cli.cpp
   unit/test_psctl_hex_image.cpp
   unit/test_psctl_usage_cli.cpp
+  unit/test_psctl_reply_decode.cpp
   unit/test_param_table.cpp
   unit/test_eeprom_layout.cpp
   unit/test_identify.cpp

@@ -19,10 +19,10 @@ constexpr uint32_t kSatEventMs = 10000;  // EEPROM wear: <= 8640 ring writes a d
 ControlStatus g_last;
 
 // The sampler, the mode and the manual output follow the set; the law only when it changed.
-const char* apply(ParamSet p, bool law_changed) {
+Status apply(ParamSet p, bool law_changed) {
     if (law_changed) {
         const Status s = g_ctl.configure(param_algorithm(p), controller_params(p));
-        if (s != Status::ok) return status_text(s);
+        if (s != Status::ok) return s;
     }
     sampler_configure(uint16_t(p.get(ParamId::tv)),
                       p.get(ParamId::wsrc) == int32_t(SetpointSource::potentiometer));
@@ -34,7 +34,7 @@ const char* apply(ParamSet p, bool law_changed) {
     else
         g_ctl.set_manual_output(mv_to_counts(p.get(ParamId::m)));
     g_params = p;
-    return nullptr;
+    return Status::ok;
 }
 
 bool is_law(ParamId id) {
@@ -44,7 +44,11 @@ bool is_law(ParamId id) {
 void data_line(const Sample& s, int16_t w, int16_t u) {
     // n, w, y, m, e in mV, mode, saturation: label:value pairs (Arduino Serial Plotter, <= 8)
     const int16_t w_mv = int16_t(counts_to_mv(w)), y_mv = int16_t(counts_to_mv(s.y));
-    line_begin();
+    // never delays control: dropped while the shell answers, written whole or not at all
+    if (!line_begin_data()) {
+        ++g_log_dropped;
+        return;
+    }
     line_P(PSTR("n:"));
     line_u(s.n);
     line_P(PSTR(",w:"));
@@ -59,8 +63,6 @@ void data_line(const Sample& s, int16_t w, int16_t u) {
     line_c(g_ctl.mode() == Mode::automatic ? '1' : '0');
     line_P(PSTR(",sat:"));
     line_i(g_ctl.saturation());
-    // never delays control: written whole or not at all (the shell reads a command only when a
-    // whole reply fits, so replies are not starved)
     if (!line_send()) ++g_log_dropped;
 }
 }  // namespace
@@ -68,7 +70,7 @@ void data_line(const Sample& s, int16_t w, int16_t u) {
 void control_init(const ParamSet& p) {
     g_last_sat_event_ms = g_uptime_ms - kSatEventMs;  // the first one is logged
     g_ctl.set_limits(0, 1024);
-    if (apply(p, true)) {  // a stored set the law refuses (cannot happen for a valid record): defaults
+    if (apply(p, true) != Status::ok) {  // a stored set the law refuses (cannot happen for a valid record): defaults
         ParamSet d;
         default_params(d);
         apply(d, true);
@@ -78,17 +80,17 @@ void control_init(const ParamSet& p) {
 
 const ParamSet& control_params() { return g_params; }
 
-const char* control_set(ParamId id, int32_t raw) {
+Status control_set(ParamId id, int32_t raw) {
     ParamSet p = g_params;
     p.set(id, raw);
-    const char* err = apply(p, is_law(id));
-    if (err) return err;
+    const Status err = apply(p, is_law(id));
+    if (err != Status::ok) return err;
     if (id == ParamId::mode) event(raw ? EventKind::mode_auto : EventKind::mode_manual);
     else event(EventKind::param_changed, uint8_t(id));
-    return nullptr;
+    return Status::ok;
 }
 
-const char* control_replace(const ParamSet& p) { return apply(p, true); }
+Status control_replace(const ParamSet& p) { return apply(p, true); }
 
 void control_set_log_every(uint16_t n) {
     g_log_every = n;

@@ -8,10 +8,10 @@
 
 void control_init(const pscontrol::ParamSet& p);
 const pscontrol::ParamSet& control_params();
-// Sets one parameter and applies it. Returns nullptr on success, else the reason (in flash).
-const char* control_set(pscontrol::ParamId id, int32_t raw);
+// Sets one parameter and applies it; anything but Status::ok is the law's refusal (nothing changed).
+pscontrol::Status control_set(pscontrol::ParamId id, int32_t raw);
 // Replaces the whole set (load, defaults); the same result convention.
-const char* control_replace(const pscontrol::ParamSet& p);
+pscontrol::Status control_replace(const pscontrol::ParamSet& p);
 void control_service();  // call every main-loop pass
 void control_set_log_every(uint16_t n);  // 0 = off
 

@@ -24,13 +24,9 @@ using namespace pscontrol;
 namespace {
 
 void log_reset_cause() {
-    const uint8_t f = reset_flags();
-    if (f & BOOT_REQUESTED) event(EventKind::bootloader);  // a reset we asked for, not a fault
-    else if (f & 0x01) event(EventKind::reset_power_on);
-    else if (f & 0x04) event(EventKind::reset_brown_out);
-    else if (f & 0x02) event(EventKind::reset_external);
-    else if (f & 0x08) event(EventKind::reset_watchdog);
-    if (f & BOOT_UPLOADED) event(EventKind::upgraded);
+    const EventKind k = reset_kind();
+    if (k != EventKind::none) event(k);
+    if (reset_flags() & BOOT_UPLOADED) event(EventKind::upgraded);
 }
 
 // The stored parameters, or the documented defaults (with an event saying why).
@@ -62,11 +58,10 @@ int main() {
     events_init();
     log_reset_cause();
     control_init(boot_params());
-    shell_init();
+    shell_init();  // queues "ok pscontrol ... ready"
     tick_init();
     wdt_enable(WDTO_250MS);
     sei();
-    uart_write_P(PSTR("ok pscontrol " PSCONTROL_VERSION " ready\r\n"));
     set_sleep_mode(SLEEP_MODE_IDLE);
     for (;;) {
         wdt_reset();

@@ -6,9 +6,9 @@
 #include "../drivers/bootloader.hpp"
 #include "../drivers/reset_cause.hpp"
 #include "../drivers/uart.hpp"
-#include "boot_layout.h"
 #include "control.hpp"
 #include "event_log.hpp"
+#include "pscontrol/protocol_codes.hpp"
 #include "sampler.hpp"
 #include "store.hpp"
 #include "text.hpp"
@@ -16,27 +16,41 @@
 
 using namespace pscontrol;
 
+static_assert(PSCONTROL_PROTOCOL[1] - '0' == kProtocolVersion && PSCONTROL_PROTOCOL[2] == 0,
+              "version.hpp and protocol_codes.hpp name the same protocol");
+
 namespace {
 
 constexpr uint8_t kInputMax = 64;
 
 char g_in[kInputMax + 1];
 uint8_t g_len;
-bool g_overlong, g_bad_char, g_listing;
+uint8_t g_line_err;  // Err of the line being received (the first fault; a lost byte wins), 0: none
+bool g_line_ready;   // a whole line waits in g_in for room to answer
+// A reply too long for one main-loop pass at T_v = 1 ms is made a piece a pass (the controller runs in
+// between): `get` a parameter a pass (g_line holds the reply meanwhile), `events` an entry a pass.
+enum Job : uint8_t { j_none, j_get, j_status, j_count, j_list };
+Job g_job;
+uint8_t g_job_n;  // j_get: parameters done; j_status: pieces done; j_count: entries counted
+uint8_t g_saved;     // a finished save waiting for room to answer: 1 written, 2 failed
+uint8_t g_saved_slot;
+uint16_t g_saved_seq;
 
-// Commands, in the order of the switch in run(); "\0"-separated in flash.
+// Commands, in Cmd order; "\0"-separated in flash.
 enum Cmd : uint8_t { c_get, c_set, c_mode, c_status, c_save, c_load, c_defaults, c_events, c_log, c_version,
-                     c_help, c_boot, c_none };
-const char kCommands[] PROGMEM =
-    "get\0set\0mode\0status\0save\0load\0defaults\0events\0log\0version\0help\0boot\0";
+                     c_boot, c_none };
+const char kCommands[] PROGMEM = "get\0set\0mode\0status\0save\0load\0defaults\0events\0log\0version\0boot\0";
+// Arguments each command takes: least << 4 | most.
+const uint8_t kArgs[c_none] PROGMEM = {0x01, 0x22, 0x11, 0, 0, 0, 0, 0, 0x12, 0, 0};
 
-uint8_t lookup(const char* word, const char* table, uint8_t count) {
-    const char* t = table;
-    for (uint8_t i = 0; i < count; ++i) {
-        if (strcmp_P(word, t) == 0) return i;
+uint8_t lookup(const char* word) {
+    const char* t = kCommands;
+    uint8_t i = 0;
+    for (; i < c_none; ++i) {
+        if (strcmp_P(word, t) == 0) break;
         t += strlen_P(t) + 1;
     }
-    return count;
+    return i;
 }
 
 void ok() {
@@ -44,12 +58,13 @@ void ok() {
     line_P(PSTR("ok"));
 }
 
-void err(const char* flash_reason) {
+void err(uint8_t code) {
     line_begin();
     line_P(PSTR("err "));
-    line_P(flash_reason);
+    line_u(code);
     line_send();
 }
+void err(Err e) { err(uint8_t(e)); }
 
 void put_param(ParamId id) {
     line_c(' ');
@@ -69,140 +84,175 @@ char* next_word(char*& s) {
     return w;
 }
 
+// "ok <what> slot=S seq=N"
+void slot_reply(const char* what, uint8_t slot, uint16_t seq) {
+    ok();
+    line_P(what);
+    line_u(slot);
+    line_P(PSTR(" seq="));
+    line_u(seq);
+    line_send();
+}
+
 void set_param(const char* name, const char* value) {
     ParamId id;
-    if (!find_param(name, id)) return err(PSTR("unknown parameter"));
+    if (!find_param(name, id)) return err(Err::unknown_parameter);
     int32_t raw;
     const ParseResult r = parse_param(id, value, raw);
-    if (r != ParseResult::ok) return err(parse_result_text(r));
-    if (const char* e = control_set(id, raw)) return err(e);
+    if (r != ParseResult::ok) return err(uint8_t(r));
+    const Status s = control_set(id, raw);
+    if (s != Status::ok) return err(law_error(s));
     ok();
     put_param(id);
     line_send();
 }
 
-void status() {
-    // at most 108 characters: "ok mode=manual w=5000 y=5000 m=5000 sat=-1 n=4294967295
-    // drop=65535,65535,65535,65535,65535 reset=brown-out" (the algorithm: get algo)
-    const ControlStatus s = control_status();
-    ok();
-    put_param(ParamId::mode);
-    line_P(PSTR(" w="));
-    line_u(counts_to_mv(s.w));
-    line_P(PSTR(" y="));
-    line_u(counts_to_mv(s.y));
-    line_P(PSTR(" m="));
-    line_u(counts_to_mv(s.u));
-    line_P(PSTR(" sat="));
-    line_i(s.sat);
-    line_P(PSTR(" n="));
-    line_u(s.n);
-    line_P(PSTR(" drop="));
-    line_u(uart_rx_dropped());
-    line_c(',');
-    line_u(uart_tx_dropped());
-    line_c(',');
-    line_u(s.log_dropped);
-    line_c(',');
-    line_u(events_lost());
-    line_c(',');
-    line_u(sampler_overruns());
-    line_P(PSTR(" reset="));
-    const uint8_t f = reset_flags();
-    line_P(f & BOOT_REQUESTED ? PSTR("bootloader") : f & 0x01 ? PSTR("power-on") : f & 0x04 ? PSTR("brown-out") : f & 0x02 ? PSTR("external")
-                                                                   : f & 0x08 ? PSTR("watchdog") : PSTR("unknown"));
-    line_send();
+// status, a number a pass (11 pieces): "ok mode=manual w=5000 y=5000 m=5000 sat=-1 n=4294967295
+// drop=65535,65535,65535,65535,65535 reset=17" (at most 101 characters; the algorithm: get algo)
+constexpr uint8_t kStatusPieces = 11;
+const char kStatusLabels[] PROGMEM = " w=\0 y=\0 m=\0 sat=\0 n=\0 drop=\0,\0,\0,\0,\0 reset=";
+ControlStatus g_status;  // one sample's values for the whole reply
+void status_piece(uint8_t piece) {
+    const ControlStatus& s = g_status;
+    if (piece == 0) {
+        g_status = control_status();
+        ok();
+        put_param(ParamId::mode);
+    }
+    const char* label = kStatusLabels;
+    for (uint8_t i = piece; i; --i) label += strlen_P(label) + 1;
+    line_P(label);
+    int32_t v;
+    switch (piece) {
+        case 0: v = counts_to_mv(s.w); break;
+        case 1: v = counts_to_mv(s.y); break;
+        case 2: v = counts_to_mv(s.u); break;
+        case 3: v = s.sat; break;
+        case 4: return line_u(s.n);
+        case 5: v = uart_rx_dropped(); break;
+        case 6: v = uart_tx_dropped(); break;
+        case 7: v = s.log_dropped; break;
+        case 8: v = events_lost(); break;
+        case 9: v = sampler_overruns(); break;
+        default: v = uint8_t(reset_kind());
+    }
+    line_i(v);
+    if (piece == kStatusPieces - 1) line_send();
 }
 
-void list_more() {
-    while (g_listing && uart_tx_free() >= 48) {
-        Event e;
-        if (!events_list_next(e)) {
-            g_listing = false;
+// One piece of the reply in progress.
+void job_step() {
+    Event e;
+    switch (g_job) {
+        case j_get:
+            put_param(ParamId(g_job_n));
+            if (++g_job_n == kParamCount) {
+                line_send();
+                g_job = j_none;
+            }
             return;
-        }
-        char name[16];
-        event_name_copy(e.kind, name);
-        line_begin();
-        line_P(PSTR("ev seq="));
-        line_u(e.seq);
-        line_P(PSTR(" n="));
-        line_u(e.sample);
-        line_c(' ');
-        line_s(name);
-        if (e.kind == EventKind::param_changed) {
+        case j_status:
+            status_piece(g_job_n);
+            if (++g_job_n == kStatusPieces) g_job = j_none;
+            return;
+        case j_count:  // "ok events=N" (events_count() would read the whole ring in one pass)
+            if (events_list_next(e)) {
+                ++g_job_n;
+                return;
+            }
+            ok();
+            line_P(PSTR(" events="));
+            line_u(g_job_n);
+            line_send();
+            events_list_begin();
+            g_job = j_list;
+            return;
+        case j_list:  // "ev SEQ SAMPLE KIND ARG", numbers only (psctl events prints the names)
+            if (uart_tx_free() < 32) return;
+            if (!events_list_next(e)) {
+                g_job = j_none;
+                return;
+            }
+            line_begin();
+            line_P(PSTR("ev "));
+            line_u(e.seq);
             line_c(' ');
-            line_s(param_info(ParamId(e.arg < kParamCount ? e.arg : 0)).name);
-        } else if (e.arg) {
-            line_P(PSTR(" arg="));
+            line_u(e.sample);
+            line_c(' ');
+            line_u(uint8_t(e.kind));
+            line_c(' ');
             line_u(e.arg);
-        }
-        line_send();
+            line_send();
+            return;
+        default: return;
     }
 }
 
-bool parse_count(const char* s, uint16_t& n) {
-    uint32_t v = 0;
-    if (!*s) return false;
+// N of `log every N`: digits, 0..10000
+uint8_t parse_count(const char* s, uint16_t& n) {
+    uint16_t v = 0;
+    if (!*s) return uint8_t(Err::bad_number);
     for (; *s; ++s) {
-        if (*s < '0' || *s > '9' || v > 10000) return false;
-        v = v * 10 + uint8_t(*s - '0');
+        if (*s < '0' || *s > '9') return uint8_t(Err::bad_number);
+        if (v > 1000) return uint8_t(Err::out_of_range);
+        v = uint16_t(v * 10 + uint8_t(*s - '0'));
     }
-    n = uint16_t(v);
-    return v >= 1 && v <= 10000;
+    n = v;
+    return v > 10000 ? uint8_t(Err::out_of_range) : 0;
 }
 
-void run(char* line) {
-    char* s = line;
+void run(char* s) {
     char* word = next_word(s);
     if (!word) return;  // an empty line gets no reply
     char* a = next_word(s);
     char* b = next_word(s);
-    if (next_word(s)) return err(PSTR("too many arguments"));
-    const uint8_t cmd = lookup(word, kCommands, c_none);
-    const bool needs_a = cmd == c_set || cmd == c_mode || cmd == c_log;
-    if (needs_a && !a) return err(PSTR("missing argument"));
-    if (cmd == c_set && !b) return err(PSTR("missing argument"));
-    if (b && cmd != c_set && cmd != c_log) return err(PSTR("too many arguments"));
-    if (a && !needs_a && cmd != c_get && cmd != c_none) return err(PSTR("too many arguments"));
+    const uint8_t cmd = lookup(word);
+    if (cmd != c_none) {
+        const uint8_t args = pgm_read_byte(&kArgs[cmd]);
+        const uint8_t given = next_word(s) ? 3 : b ? 2 : a ? 1 : 0;
+        if (given < args >> 4) return err(Err::missing_argument);
+        if (given > (args & 0x0F)) return err(Err::too_many_arguments);
+    }
     switch (cmd) {
         case c_get:
             if (a) {
                 ParamId id;
-                if (!find_param(a, id)) return err(PSTR("unknown parameter"));
+                if (!find_param(a, id)) return err(Err::unknown_parameter);
                 ok();
                 put_param(id);
+                line_send();
             } else {
                 ok();
-                for (uint8_t i = 0; i < kParamCount; ++i) put_param(ParamId(i));
+                g_job = j_get;  // the parameters follow, one a pass
+                g_job_n = 0;
             }
-            line_send();
             return;
         case c_set: return set_param(a, b);
         case c_mode: return set_param("mode", a);
-        case c_status: return status();
+        case c_status:
+            g_job = j_status;  // in pieces, the first in this pass
+            g_job_n = 0;
+            return job_step();
         case c_save:
-            // "ok saved" follows when the record is written and verified (shell_service)
-            if (!store_save_begin(control_params())) err(PSTR("busy"));
+            // "ok saved ..." follows when the record is written and verified (shell_service)
+            if (!store_save_begin(control_params())) err(Err::busy);
             return;
         case c_load: {
+            // a save being written would make the newest record the one after it: refused like a save
+            if (store_busy()) return err(Err::busy);
             ParamSet p;
             StoreState st;
-            if (!store_load(p, st)) return err(PSTR("no valid record"));
-            if (const char* e = control_replace(p)) return err(e);
+            if (!store_load(p, st)) return err(Err::no_record);
+            const Status r = control_replace(p);
+            if (r != Status::ok) return err(law_error(r));
             event(EventKind::loaded, uint8_t(st.newest));
-            ok();
-            line_P(PSTR(" loaded slot="));
-            line_u(uint8_t(st.newest));
-            line_P(PSTR(" seq="));
-            line_u(st.seq[st.newest]);
-            line_send();
-            return;
+            return slot_reply(PSTR(" loaded slot="), uint8_t(st.newest), st.seq[st.newest]);
         }
         case c_defaults: {
             ParamSet p;
             default_params(p);
-            if (const char* e = control_replace(p)) return err(e);
+            const Status r = control_replace(p);
+            if (r != Status::ok) return err(law_error(r));
             event(EventKind::defaults);
             ok();
             line_P(PSTR(" defaults"));
@@ -210,21 +260,20 @@ void run(char* line) {
             return;
         }
         case c_events:
-            ok();
-            line_P(PSTR(" events="));
-            line_u(events_count());
-            line_send();
-            events_list_begin();
-            g_listing = true;
+            events_list_begin();  // counted first, then listed: job_step
+            g_job = j_count;
+            g_job_n = 0;
             return;
         case c_log: {
             uint16_t every;
-            if (!strcmp_P(a, PSTR("on")) && !b) every = 1;
-            else if (!strcmp_P(a, PSTR("off")) && !b) every = 0;
-            else if (!strcmp_P(a, PSTR("every")) && b) {
-                if (!parse_count(b, every)) return err(PSTR("bad count (1..10000)"));
+            if (!strcmp_P(a, PSTR("on")) && !b) {
+                every = 1;
+            } else if (!strcmp_P(a, PSTR("off")) && !b) {
+                every = 0;
+            } else if (!strcmp_P(a, PSTR("every")) && b) {
+                if (const uint8_t e = parse_count(b, every)) return err(e);
             } else {
-                return err(PSTR("expected on, off or every N"));
+                return err(Err::unknown_choice);
             }
             control_set_log_every(every);
             ok();
@@ -235,17 +284,11 @@ void run(char* line) {
         }
         case c_version:
             ok();
-            line_P(PSTR(" pscontrol " PSCONTROL_VERSION));
-            line_send();
-            return;
-        case c_help:
-            ok();
-            line_P(PSTR(" help version status get [NAME] set NAME VALUE mode auto|manual save load defaults "
-                        "events log on|off|every N boot"));
+            line_P(PSTR(" " PSCONTROL_IDENT));
             line_send();
             return;
         case c_boot:
-            if (!bootloader_present()) return err(PSTR("no bootloader"));
+            if (!bootloader_present()) return err(Err::no_bootloader);
             ok();
             line_P(PSTR(" boot"));
             line_send();
@@ -256,52 +299,67 @@ void run(char* line) {
                 for (;;) {
                 }
 #endif
-            return err(PSTR("unknown command"));
+            return err(Err::unknown_command);
+    }
+}
+
+// Takes received bytes into g_in until a line is whole. Never waits: input is read at once, whatever the
+// TX buffer holds, so that a command (and avrdude's sync) always gets through.
+void receive() {
+    char c;
+    while (!g_line_ready && uart_get(c)) {
+        if (c == '\n' || c == '\r') {
+            if (g_len || g_line_err) {  // an empty line (also the LF of CR LF) is ignored
+                g_in[g_len] = 0;
+                g_line_ready = true;
+            }
+        } else if (c == kUartLost) {
+            g_line_err = uint8_t(Err::input_lost);
+        } else if (g_len >= kInputMax) {
+            if (!g_line_err) g_line_err = uint8_t(Err::line_too_long);  // the rest of the line is dropped
+        } else {
+            // avrdude's STK500 sync ("0 ") at the start of a line: an upload is starting, reset into the
+            // bootloader (its next syncs are answered there)
+            if (g_len == 1 && g_in[0] == '0' && c == ' ' && bootloader_present()) bootloader_enter();
+            if ((uint8_t(c) < 0x20 || uint8_t(c) > 0x7E) && !g_line_err) g_line_err = uint8_t(Err::bad_character);
+            g_in[g_len++] = c;
+        }
     }
 }
 
 }  // namespace
 
-void shell_init() { g_len = 0; }
+void shell_init() {
+    uart_write_P(PSTR("ok " PSCONTROL_IDENT " ready\r\n"));
+}
 
 void shell_service() {
-    bool saved;
+    bool written;
     uint8_t slot;
     uint16_t seq;
-    if (store_service(saved, slot, seq)) {
-        if (!saved) {
-            err(PSTR("save failed (EEPROM did not verify)"));
-        } else {
-            event(EventKind::saved, slot);
-            ok();
-            line_P(PSTR(" saved slot="));
-            line_u(slot);
-            line_P(PSTR(" seq="));
-            line_u(seq);
-            line_send();
+    if (!g_saved && store_service(written, slot, seq)) {
+        if (written) event(EventKind::saved, slot);
+        g_saved = written ? 1 : 2;
+        g_saved_slot = slot;
+        g_saved_seq = seq;
+    }
+    receive();
+    // One answer (or piece of one) a pass, started only when a whole reply fits (replies are never cut);
+    // while one waits or is being made, data lines are held off so that the TX buffer drains (<= 33 ms at
+    // 38400 baud) and g_line stays the reply's.
+    if (g_job) {
+        job_step();
+    } else if (uart_tx_free() >= kLineMax + 2) {
+        if (g_saved) {
+            if (g_saved == 1) slot_reply(PSTR(" saved slot="), g_saved_slot, g_saved_seq);
+            else err(Err::save_failed);
+            g_saved = 0;
+        } else if (g_line_ready) {
+            if (g_line_err) err(g_line_err);
+            else run(g_in);
+            g_len = g_line_err = 0;
+            g_line_ready = false;
         }
     }
-    list_more();
-    // Input is taken only while a whole reply fits: the RX buffer waits (and drops, counted, on a flood).
-    char c;
-    while (!g_listing && uart_tx_free() >= kLineMax + 2 && uart_get(c)) {
-        if (c == '\n' || c == '\r') {
-            if (g_overlong) err(PSTR("line too long"));
-            else if (g_bad_char) err(PSTR("bad character"));
-            else {
-                g_in[g_len] = 0;
-                run(g_in);
-            }
-            g_len = 0;
-            g_overlong = g_bad_char = false;
-        } else if (g_len >= kInputMax) {
-            g_overlong = true;  // discard the rest of the line
-        } else {
-            // avrdude's STK500 sync ("0 ") at the start of a line: an upload is starting, reset into the
-            // bootloader (its next syncs are answered there)
-            if (g_len == 1 && g_in[0] == '0' && c == ' ' && bootloader_present()) bootloader_enter();
-            if (uint8_t(c) < 0x20 || uint8_t(c) > 0x7E) g_bad_char = true;
-            g_in[g_len++] = c;
-        }
-    }
+    line_hold_data(g_saved || g_job || g_line_ready);
 }

@@ -3,10 +3,12 @@
 #include <avr/pgmspace.h>
 
 #include "../drivers/uart.hpp"
+#include "pscontrol/param_table.hpp"
 
 namespace {
 char g_line[kLineMax + 3];
 uint8_t g_n;
+bool g_hold;
 }  // namespace
 
 void line_begin() { g_n = 0; }
@@ -24,13 +26,9 @@ void line_s(const char* s) {
 }
 
 void line_u(uint32_t v) {
-    char d[10];
-    uint8_t n = 0;
-    do {
-        d[n++] = char('0' + v % 10);
-        v /= 10;
-    } while (v);
-    while (n) line_c(d[--n]);
+    char d[12];
+    pscontrol::format_decimal(v, 0, d);  // no division: fast enough for T_v = 1 ms
+    line_s(d);
 }
 
 void line_i(int32_t v) {
@@ -47,3 +45,11 @@ bool line_send() {
     g_line[g_n + 2] = 0;
     return uart_write(g_line);
 }
+
+bool line_begin_data() {
+    if (g_hold) return false;  // g_line holds a reply being made
+    g_n = 0;
+    return true;
+}
+
+void line_hold_data(bool hold) { g_hold = hold; }

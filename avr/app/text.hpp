@@ -11,6 +11,11 @@ void line_u(uint32_t v);           // decimal
 void line_i(int32_t v);
 // Ends the line (CR LF) and queues it whole; false (nothing queued) if it does not fit.
 bool line_send();
+// A data line starts with line_begin_data instead of line_begin: false (drop the data line) while the
+// shell holds the line buffer and the TX buffer for a reply it is building or waiting to send, so that
+// data lines can never starve the replies (nor the shell, which waits for room, its input).
+bool line_begin_data();
+void line_hold_data(bool hold);
 // How much TX space a line needs to be started by the shell (replies have priority over data lines).
 constexpr uint8_t kLineMax = 120;  // the TX buffer holds 127 bytes
 

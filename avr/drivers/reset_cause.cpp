@@ -3,6 +3,8 @@
 #include <avr/io.h>
 #include <avr/wdt.h>
 
+#include "boot_layout.h"
+
 namespace {
 uint8_t g_flags __attribute__((section(".noinit")));
 }
@@ -16,3 +18,15 @@ extern "C" void read_reset_cause() {
 }
 
 uint8_t reset_flags() { return g_flags; }
+
+pscontrol::EventKind reset_kind() {
+    using pscontrol::EventKind;
+    const uint8_t f = g_flags;
+    // a reset we asked for is no fault; of the MCUSR flags the datasheet's order (power-on sets them all)
+    return f & BOOT_REQUESTED ? EventKind::bootloader
+           : f & 0x01         ? EventKind::reset_power_on
+           : f & 0x04         ? EventKind::reset_brown_out
+           : f & 0x02         ? EventKind::reset_external
+           : f & 0x08         ? EventKind::reset_watchdog
+                              : EventKind::none;
+}

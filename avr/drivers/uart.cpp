@@ -28,12 +28,20 @@ void uart_init() {
     UCSR0B = (1 << RXEN0) | (1 << TXEN0) | (1 << RXCIE0);  // TXEN is never cleared again
 }
 
+// A full buffer drops the byte, but the reader must know where: the last free slot takes kUartLost
+// instead of the byte, so a line that lost bytes is seen as such and is never run joined to the next.
 ISR(USART_RX_vect) {
-    const uint8_t c = UDR0;
+    uint8_t c = UDR0;
     const uint8_t next = uint8_t((g_rx_head + 1) & (kRxSize - 1));
-    if (next == g_rx_tail) {
+    if (next == g_rx_tail) {  // full: the marker is already in the last slot
         ++g_rx_dropped;
         return;
+    }
+    if (uint8_t((next + 1) & (kRxSize - 1)) == g_rx_tail) {
+        ++g_rx_dropped;
+        c = uint8_t(kUartLost);
+    } else if (c == uint8_t(kUartLost)) {
+        c = 0x7F;  // a NUL on the line is a bad character (DEL is one too), not a lost byte
     }
     g_rx[g_rx_head] = c;
     g_rx_head = next;

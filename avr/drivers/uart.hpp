@@ -1,9 +1,11 @@
 // UART0, 38400 8N1 (U2X, UBRR = 25: 0.2 % error at 8 MHz), interrupt driven both ways. Nothing here ever
-// blocks: a full RX buffer drops the byte, a full TX buffer refuses it, and both are counted.
+// blocks: a full RX buffer drops the byte (uart_get then returns kUartLost where bytes went missing), a
+// full TX buffer refuses it, and both are counted.
 #pragma once
 #include <stdint.h>
 
 void uart_init();
+constexpr char kUartLost = 0;       // from uart_get: one or more received bytes were dropped here
 bool uart_get(char& c);             // false: nothing received
 bool uart_put(char c);              // false: TX buffer full (dropped, counted)
 uint8_t uart_tx_free();             // bytes that fit in the TX buffer now

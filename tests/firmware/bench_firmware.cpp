@@ -88,6 +88,6 @@ int main(int argc, char** argv) {
     const std::string mcu = argc > 2 ? argv[2] : FW_MCU;
     std::printf("Firmware timing in simavr (%s on %s)\n", image.c_str(), mcu.c_str());
     run(image, mcu, "0.11");
-    run(image, mcu, "0.001");
+    run(image, mcu, "0.005");  // the shortest T_v the firmware takes (docs/protocol.md)
     return 0;
 }

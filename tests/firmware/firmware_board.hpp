@@ -15,14 +15,15 @@ struct FirmwareBoard {
     pssim::Board board;
     std::vector<std::string> replies;  // lines starting with ok / err
     std::vector<std::string> lines;    // everything
-    explicit FirmwareBoard(const std::string& eeprom = "", const char* image = FW_IMAGE)
-        : board(pssim::BoardOptions{image, "", eeprom, false, FW_MCU}) {
+    // With a bootloader the board starts in it (1 s listening, then the application).
+    explicit FirmwareBoard(const std::string& eeprom = "", const char* image = FW_IMAGE, const char* boot = "")
+        : board(pssim::BoardOptions{image, boot, eeprom, false, FW_MCU}) {
         board.uart().on_line([this](double, const std::string& l) {
             lines.push_back(l);
             if (l.rfind("ok", 0) == 0 || l.rfind("err", 0) == 0) replies.push_back(l);
         });
         board.start();
-        wait_reply(0.3);  // "ok pscontrol ... ready"
+        wait_reply(*boot ? 1.5 : 0.3);  // "ok pscontrol ... ready"
     }
     std::string wait_reply(double timeout) {
         const size_t n = replies.size();

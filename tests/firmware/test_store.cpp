@@ -7,17 +7,26 @@
 #include <unistd.h>
 
 #include "firmware_board.hpp"
+#include "pscontrol/protocol_codes.hpp"
 
 using namespace fwtest;
 
 namespace {
 std::string tmp(const char* tag) { return std::string("/tmp/fwtest-") + tag + "-" + std::to_string(getpid()); }
 
+// The kind of an event line "ev SEQ SAMPLE KIND ARG" by its name (pscontrol/protocol_codes.hpp)
+std::string event_kind(const std::string& l) {
+    unsigned seq, n, kind, arg;
+    if (std::sscanf(l.c_str(), "ev %u %u %u %u", &seq, &n, &kind, &arg) != 4) return "";
+    const char* name = kind < unsigned(pscontrol::EventKind::count) ? pscontrol::event_name(pscontrol::EventKind(kind)) : nullptr;
+    return name ? name : "";
+}
+
 bool has_event(FirmwareBoard& f, const std::string& name) {
     f.ask("events");
     f.run_until(f.board.sim().time() + 0.5);
     for (const auto& l : f.lines)
-        if (l.rfind("ev ", 0) == 0 && l.find(" " + name) != std::string::npos) return true;
+        if (event_kind(l) == name) return true;
     return false;
 }
 
@@ -143,7 +152,7 @@ TEST(FirmwareStore, HungMainLoopIsResetByTheWatchdogAndControlResumes) {
     f.board.uart().send_line("test-hang", 3.0);
     const std::string banner = f.wait_reply(0.5);  // the watchdog (250 ms) restarts the firmware
     EXPECT_EQ(banner.substr(0, 13), "ok pscontrol ");
-    EXPECT_NE(f.ask("status").find("reset=watchdog"), std::string::npos);
+    EXPECT_NE(f.ask("status").find("reset=4"), std::string::npos);  // EventKind::reset_watchdog
     EXPECT_EQ(f.ask("get w"), "ok w=2.000");  // the stored parameters
     f.run_until(6.0);
     EXPECT_NEAR(f.board.plant().output(6.0), 2.0, 0.01);  // and control resumed
@@ -165,7 +174,7 @@ TEST(FirmwareStore, SaturationEventsAreRateLimitedForTheEeprom) {
     f.ask("events");
     f.run_until(f.board.sim().time() + 0.5);
     for (const auto& l : f.lines)
-        if (l.rfind("ev ", 0) == 0 && l.find(" sat-") != std::string::npos) ++sat;
+        if (event_kind(l).rfind("sat-", 0) == 0) ++sat;
     EXPECT_GE(sat, 2);
     EXPECT_LE(sat, 4);  // one per 10 s of the 30 s, not 60
     // and the EEPROM saw about that many event entries (8 bytes each, unchanged bytes skipped), plus

@@ -100,7 +100,7 @@ running)
     avrdude_ -U flash:w:"$app":i
     grep -q "bytes of flash verified" "$work/avrdude.log" || { echo "FAIL: not verified"; exit 1; }
     wait_app 5
-    ask events 1 | grep -q " upgraded" || { echo "FAIL: no 'upgraded' event"; exit 1; }
+    ask events 1 | grep -Eq "^ev [0-9]+ [0-9]+ 18 " || { echo "FAIL: no 'upgraded' event (kind 18)"; exit 1; }
     ;;
 interrupted)
     start_sim none

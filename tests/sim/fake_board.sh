@@ -8,6 +8,7 @@
 #   chatter       a line of text every 50 ms, whatever was asked; no replies
 #   chatter-data  a data line every 50 ms, whatever was asked; no replies
 #   slow          every reply 0.3 s late (a busy line), so that a signal can land inside a sequence
+#   old           a firmware of protocol 1 (its `version` names no protocol)
 set -u
 behaviour=$1 log=$2
 : >"$log"
@@ -31,7 +32,7 @@ while :; do
     echo "$line" >>"$log"
     if [ "$behaviour" = slow ]; then sleep 0.3; fi
     case $line in
-    version) echo "ok pscontrol 0.1.0" ;;
+    version) if [ "$behaviour" = old ]; then echo "ok pscontrol 0.1.0"; else echo "ok pscontrol 0.2.0 p2 atmega168"; fi ;;
     get) echo "ok algo=ps mode=$mode kr=1.000 ti=0.500 td=0.000 tv=0.110 eps=1.000 w=0.000 m=$m wsrc=uart" ;;
     "get tv") echo "ok tv=0.110" ;;
     "get eps") echo "ok eps=1.000" ;;
@@ -44,6 +45,6 @@ while :; do
     "mode "*) mode=${line#mode }; echo "ok mode=$mode" ;;
     "set m "*) m=${line#set m }; echo "ok m=$m" ;;
     "set "*) echo "ok ${line#set }" ;;
-    *) echo "err unknown command" ;;
+    *) echo "err 4" ;;  # unknown command
     esac
 done

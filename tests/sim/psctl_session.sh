@@ -9,7 +9,8 @@
 #               psctl flash uploads the application the same way
 #   link        a missing port, a port nobody answers on, a device that answers something else,
 #               Ctrl-C during a step: clear messages, exit status 3 / 130, the mode restored
-#   chatter     a port that talks without answering: exit 3 within --timeout; SIGTERM acts at once
+#   chatter     a port that talks without answering: exit 3 within --timeout; SIGTERM acts at once;
+#               a firmware of an unknown protocol: refused, exit 3
 #   restore     (scripted board) a lost `log off`: repeated, the mode and m put back, the CSV written;
 #               a capture with lost data lines says how many (exit 3)
 #   interrupt   Ctrl-C / SIGTERM at several instants of a step and a log: mode and m back, the rows so
@@ -213,6 +214,12 @@ chatter)
     rc=$waited
     [ "$rc" -eq 130 ] || fail "SIGTERM: exit status $rc: $(cat "$work/err.txt")"
     stop_fake
+    # a board of another protocol: refused with a clear message
+    start_fake old
+    rc=0; timeout 30 "$psctl" --port "$work/fake" --timeout 1 status 2>"$work/err.txt" || rc=$?
+    stop_fake
+    [ "$rc" -eq 3 ] || fail "protocol 1: exit status $rc: $(cat "$work/err.txt")"
+    grep -q "pscontrol 0.1.0 speaks protocol p1, this psctl knows only p2" "$work/err.txt" || fail "message: $(cat "$work/err.txt")"
     ;;
 restore)
     # a board that loses the first `log off` (no reply, the data lines go on): psctl repeats it, and the
@@ -394,6 +401,13 @@ flash-check)
         # still the application, at once: it was not reset into the bootloader (which listens 8 s)
         ps --timeout 1 status >/dev/null 2>&1 || fail "flash $args reset the board: $(cat "$work/out.txt")"
     done
+    # an image that is right for the --part chip, but the board says it is another chip (`version`)
+    probe=$(dirname "$app")/harness_probe.hex
+    rc=0; ps flash "$probe" --part m88 --avrdude "$work/avrdude" >"$work/out.txt" 2>&1 || rc=$?
+    [ "$rc" -eq 2 ] || fail "flash for the m88 to an atmega168 board: exit status $rc: $(cat "$work/out.txt")"
+    grep -q "\-\-part m88 is the atmega88, but the board on .* is an atmega168" "$work/out.txt" || fail "message: $(cat "$work/out.txt")"
+    [ ! -e "$work/avrdude-ran" ] || fail "flash for another chip started avrdude"
+    ps --timeout 1 status >/dev/null 2>&1 || fail "flash for another chip reset the board: $(cat "$work/out.txt")"
     ps flash "$work/bad.hex" >"$work/out.txt" 2>&1 || true
     grep -q "bad.hex:3: bad checksum" "$work/out.txt" || fail "message for the bad checksum: $(cat "$work/out.txt")"
     # while avrdude runs, the port stays psctl's: a psctl started by the "avrdude" is told it is busy

@@ -2,6 +2,8 @@
 // ATmega88 build with no application: the bootloader must stay, answer avrdude's commands, and write
 // nothing for garbage or for addresses outside the application area.
 #include <gtest/gtest.h>
+
+#include <cstdio>
 #include <simavr/sim_avr.h>
 
 #include <algorithm>
@@ -191,11 +193,15 @@ TEST(Bootloader, UploadsVerifiesAndStartsTheApplication) {
     EXPECT_TRUE(b.app_starts_within(0.2));
     EXPECT_EQ(b.flash(0, uint32_t(image.size())), image);
     // the application got the reset cause through the hand-over, and logged the upgrade
-    EXPECT_NE(b.ask("status").find("reset=power-on"), std::string::npos);
+    // (docs/protocol.md: reset=1 power-on; event lines "ev SEQ SAMPLE KIND ARG", kind 18 upgraded)
+    EXPECT_NE(b.ask("status").find("reset=1"), std::string::npos);
     b.ask("events");
     b.board.sim().run_for(0.2);
     bool upgraded = false;
-    for (const auto& l : b.lines) upgraded |= l.find("upgraded") != std::string::npos;
+    for (const auto& l : b.lines) {
+        unsigned seq, n, kind, arg;
+        upgraded |= std::sscanf(l.c_str(), "ev %u %u %u %u", &seq, &n, &kind, &arg) == 4 && kind == 18;
+    }
     EXPECT_TRUE(upgraded);
 }
 
@@ -208,7 +214,7 @@ TEST(Bootloader, EntryRules) {
     b.board.sim().run_for(0.1);
     EXPECT_TRUE(b.resident());
     EXPECT_TRUE(b.app_starts_within(9.0));
-    EXPECT_NE(b.ask("status").find("reset=bootloader"), std::string::npos);
+    EXPECT_NE(b.ask("status").find("reset=17"), std::string::npos);  // bootloader
     // avrdude's sync at the start of a line: the application resets into the bootloader
     b.board.uart().send("0 ", b.board.sim().time());
     b.board.sim().run_for(0.1);
@@ -226,7 +232,7 @@ TEST(Bootloader, AWatchdogResetStartsTheApplicationAtOnce) {
     b.board.sim().avr()->data[0x54] = 0x08;
     b.board.sim().avr()->pc = b.board.sim().boot_address();
     EXPECT_TRUE(b.app_starts_within(0.05));
-    EXPECT_NE(b.ask("status").find("reset=watchdog"), std::string::npos);
+    EXPECT_NE(b.ask("status").find("reset=4"), std::string::npos);  // watchdog
 }
 
 TEST(Bootloader, LineDroppedMidUploadLeavesTheBootloaderResident) {

@@ -317,7 +317,7 @@ TEST(PssimCli, RefusedScenarioLinesAreReportedAndLeftOutOfTheMetrics) {
     std::ofstream(sc) << "0.02 uart log on\n0.02 uart mode auto\n0.1 uart set w 9\n0.5 uart set w 2.5\n4.0 end\n";
     const auto r = pssim("--scenario " + sc + " --json " + json);
     EXPECT_EQ(r.status, 3) << r.out;
-    EXPECT_TRUE(contains(r.out, sc + ":3: the firmware refused 'set w 9': err out of range")) << r.out;
+    EXPECT_TRUE(contains(r.out, sc + ":3: the firmware refused 'set w 9': err 2")) << r.out;
     EXPECT_FALSE(contains(r.out, "-> 9.000")) << r.out;
     std::ifstream j(json);
     const auto m = nlohmann::json::parse(j);
@@ -327,7 +327,7 @@ TEST(PssimCli, RefusedScenarioLinesAreReportedAndLeftOutOfTheMetrics) {
     EXPECT_LT(std::fabs(m["steps"][0]["ss_error_mV"].get<double>()), 10.0);
     ASSERT_EQ(m["refused"].size(), 1u);
     EXPECT_EQ(m["refused"][0]["where"], sc + ":3");
-    EXPECT_EQ(m["refused"][0]["reply"], "err out of range");
+    EXPECT_EQ(m["refused"][0]["reply"], "err 2");  // out of range
     // every line accepted: exit 0, nothing listed
     std::ofstream(sc) << "0.02 uart log on\n0.02 uart mode auto\n0.1 uart set w 2\n1.0 end\n";
     const auto ok = pssim("--scenario " + sc + " --json " + json);

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "pscontrol/eeprom_layout.hpp"
+#include "pscontrol/protocol_codes.hpp"  // event_name
 
 using namespace pscontrol;
 

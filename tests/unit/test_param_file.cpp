@@ -59,7 +59,7 @@ TEST(ParamFile, NamesEveryBadLine) {
     EXPECT_NE(err.find("f.txt:2: unknown parameter 'kp'"), std::string::npos) << err;
     EXPECT_NE(err.find("f.txt:3: ti = fast: bad number"), std::string::npos) << err;
     EXPECT_NE(err.find("f.txt:4: kr is given twice (first on line 1)"), std::string::npos) << err;
-    EXPECT_NE(err.find("f.txt:5: tv = 20: out of range (0.001 .. 10.000)"), std::string::npos) << err;
+    EXPECT_NE(err.find("f.txt:5: tv = 20: out of range (0.005 .. 10.000)"), std::string::npos) << err;
     EXPECT_NE(err.find("f.txt:6: algo = pid: unknown choice"), std::string::npos) << err;
     EXPECT_NE(err.find("f.txt:7: expected 'name = value'"), std::string::npos) << err;
     EXPECT_NE(err.find("f.txt:8: td: expected one value"), std::string::npos) << err;
@@ -72,7 +72,7 @@ TEST(ParamFile, PulledFileGivesEachNumbersRangeFromTheTable) {
         v.emplace_back(ParamId(i), param_text(ParamId(i), pscontrol::param_info(ParamId(i)).def));
     const std::string text = format_param_file(v, "");
     EXPECT_NE(text.find("kr = 1.000          # gain K_R (K_P) (0.000 .. 30.000)\n"), std::string::npos) << text;
-    EXPECT_NE(text.find("tv = 0.110          # s: sampling period T_v (0.001 .. 10.000)\n"), std::string::npos) << text;
+    EXPECT_NE(text.find("tv = 0.110          # s: sampling period T_v (0.005 .. 10.000)\n"), std::string::npos) << text;
     EXPECT_NE(text.find("m = 0.000           # V: manual output (0.000 .. 5.000)\n"), std::string::npos) << text;
     // an enumeration's description lists its choices; no numeric range is made up for it
     EXPECT_NE(text.find("algo = ps           # control law: ps, euler-pi, euler-pid, bilinear-pi, bilinear-pid\n"),

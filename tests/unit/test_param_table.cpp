@@ -73,6 +73,8 @@ TEST(ParamTable, AcceptsTheFormsAUserTypes) {
     EXPECT_EQ(v, 3000);
     EXPECT_EQ(parse(ParamId::tv, "0.037", v), ParseResult::ok);
     EXPECT_EQ(v, 37);
+    EXPECT_EQ(parse(ParamId::tv, "0.005", v), ParseResult::ok);  // the shortest T_v
+    EXPECT_EQ(v, 5);
     EXPECT_EQ(parse(ParamId::w, "2.5", v), ParseResult::ok);
     EXPECT_EQ(v, 2500);
     EXPECT_EQ(parse(ParamId::algo, "euler-pid", v), ParseResult::ok);
@@ -89,7 +91,8 @@ TEST(ParamTable, RefusesMalformedAndOutOfRangeTextAndWritesNothing) {
     }
     int32_t v = 77;
     EXPECT_EQ(parse(ParamId::kr, "30.001", v), ParseResult::out_of_range);
-    EXPECT_EQ(parse(ParamId::tv, "0", v), ParseResult::out_of_range);       // T_v >= 1 ms
+    EXPECT_EQ(parse(ParamId::tv, "0", v), ParseResult::out_of_range);       // T_v >= 5 ms (param_table.cpp)
+    EXPECT_EQ(parse(ParamId::tv, "0.004", v), ParseResult::out_of_range);
     EXPECT_EQ(parse(ParamId::tv, "10.001", v), ParseResult::out_of_range);
     EXPECT_EQ(parse(ParamId::w, "5.001", v), ParseResult::out_of_range);
     EXPECT_EQ(parse(ParamId::eps, "1.5", v), ParseResult::out_of_range);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pscontrol/param_table.hpp"
+#include "pscontrol/protocol_codes.hpp"
 
 using namespace pscontrol;
 
@@ -56,6 +57,77 @@ TEST(ProtocolDoc, ParameterTableMatchesTheFirmware) {
             EXPECT_EQ(r[2], buf) << info.name << " min";
             format_param(id, info.max, buf);
             EXPECT_EQ(r[3], buf) << info.name << " max";
+        }
+    }
+}
+
+namespace {
+// The rows of the table under the header line `header` (its cells).
+std::vector<std::vector<std::string>> table(const std::string& header) {
+    std::ifstream f(std::string(PSC_SOURCE_DIR) + "/docs/protocol.md");
+    std::vector<std::vector<std::string>> rows;
+    bool in_table = false;
+    for (std::string line; std::getline(f, line);) {
+        if (line.rfind(header, 0) == 0) in_table = true;
+        else if (in_table && line.rfind("|", 0) != 0) in_table = false;
+        else if (in_table && line.rfind("| ---", 0) != 0) rows.push_back(cells(line));
+    }
+    return rows;
+}
+}  // namespace
+
+// The error numbers: every one the firmware can send is in the table, with psctl's name for it.
+TEST(ProtocolDoc, ErrorTableMatchesTheCodes) {
+    const auto rows = table("| N | error |");
+    std::map<unsigned, std::string> doc;
+    for (const auto& r : rows) {
+        ASSERT_EQ(r.size(), 2u);
+        doc[unsigned(std::stoul(r[0]))] = r[1];
+    }
+    size_t named = 0;
+    for (unsigned n = 0; n < 256; ++n) {
+        const char* name = error_name(n);
+        if (!name) {
+            EXPECT_EQ(doc.count(n), 0u) << n << " is in the table but no error";
+            continue;
+        }
+        ++named;
+        ASSERT_EQ(doc.count(n), 1u) << "err " << n << " (" << name << ") is not in docs/protocol.md";
+        EXPECT_EQ(doc[n], name) << n;
+    }
+    EXPECT_EQ(doc.size(), named);
+    EXPECT_STREQ(error_name(law_error(Status::gain_too_high)), "gain too high for fixed point");
+    EXPECT_STREQ(error_name(unsigned(Err::input_lost)), "input lost (receive buffer overflow)");
+}
+
+// The event kinds, their arguments, and the parameter numbers of `param`.
+TEST(ProtocolDoc, EventTableMatchesTheKinds) {
+    const auto rows = table("| KIND | event | ARG |");
+    ASSERT_EQ(rows.size(), size_t(EventKind::count) - 1);  // all but none
+    for (const auto& r : rows) {
+        ASSERT_GE(r.size(), 2u);
+        const unsigned k = unsigned(std::stoul(r[0]));
+        ASSERT_TRUE(k >= 1 && k < unsigned(EventKind::count)) << k;
+        EXPECT_EQ(r[1], event_name(EventKind(k))) << k;
+        const char* arg = event_arg_name(EventKind(k));
+        const std::string doc_arg = r.size() > 2 ? r[2] : "";
+        if (!arg) {
+            EXPECT_EQ(doc_arg, "") << r[1];
+        } else if (std::string(arg) == "param") {
+            std::string want = "the parameter (";
+            for (uint8_t i = 0; i < kParamCount; ++i)
+                want += (i ? ", " : "") + std::to_string(i) + " " + param_info(ParamId(i)).name;
+            EXPECT_EQ(doc_arg, want + ")");
+        } else {
+            EXPECT_EQ(doc_arg.substr(0, std::string(arg).size()), arg) << r[1];
+        }
+    }
+    for (unsigned k = 0; k < 20; ++k) {
+        const char* name = reset_cause_name(k);
+        if (k == 0) {
+            EXPECT_STREQ(name, "unknown");
+        } else if (name) {
+            EXPECT_TRUE(k <= 4 || k == unsigned(EventKind::bootloader)) << k;
         }
     }
 }

@@ -10,12 +10,6 @@ namespace {
 // Field widths of the record after the 5-byte header, in ParamId order.
 const uint8_t kWidth[kParamCount] PSC_FLASH = {1, 1, 2, 4, 4, 2, 2, 2, 2, 1};
 
-const char kEventNames[][16] PSC_FLASH = {
-    "none",     "power-on",  "external", "brown-out",  "watchdog",      "mode-auto",
-    "mode-manual", "param",  "saved",    "loaded",     "defaults",      "eeprom-blank",
-    "eeprom-corrupt", "sat-high", "sat-low", "sat-left", "rx-overflow",
-    "bootloader", "upgraded"};
-
 }  // namespace
 
 uint16_t crc16_ccitt(const uint8_t* data, uint16_t n, uint16_t crc) {
@@ -71,18 +65,6 @@ int newest_slot(RecordStatus a, uint16_t seq_a, RecordStatus b, uint16_t seq_b) 
     if (vb) return 1;
     return -1;
 }
-
-void event_name_copy(EventKind k, char* buf) {
-    const uint8_t i = uint8_t(k) < uint8_t(EventKind::count) ? uint8_t(k) : 0;
-    psc_flash_copy(buf, kEventNames[i], 16);
-}
-
-#if !defined(__AVR__)
-const char* event_name(EventKind k) {
-    const uint8_t i = uint8_t(k) < uint8_t(EventKind::count) ? uint8_t(k) : 0;
-    return kEventNames[i];
-}
-#endif
 
 void encode_event(const Event& e, uint8_t out[kEventEntrySize]) {
     out[0] = uint8_t(e.seq);

@@ -7,6 +7,13 @@
 namespace pscontrol {
 namespace {
 
+// The firmware's shortest T_v: the laws run at 1 ms (kTsMsMin), but a `set` of a law parameter redesigns
+// the law in the main loop, which takes milliseconds on the 8 MHz AVR: commands back to back cost samples
+// at T_v = 1, 2 and 3 ms, none at 5 ms (measured: tests/firmware/test_shell.cpp,
+// CommandsCostNoSamplesAtTheShortestTv).
+constexpr uint16_t kTvMsMinFirmware = 5;
+static_assert(kTvMsMinFirmware >= kTsMsMin, "within the laws' range");
+
 // name, decimals, choices, min, max, default. The defaults are Chamraz & Balogh's PS (section 4.1).
 const ParamInfo kTable[kParamCount] PSC_FLASH = {
     {"algo", kEnumeration, 0, 0, 4, 0},        // ps
@@ -14,17 +21,20 @@ const ParamInfo kTable[kParamCount] PSC_FLASH = {
     {"kr", 3, 0, 0, kKpMilliMax, 1000},        // K_R = 1
     {"ti", 3, 0, 0, int32_t(kTiMsMax), 500},   // T_I = 0.5 s (0 = no integral action)
     {"td", 3, 0, 0, int32_t(kTdMsMax), 0},     // T_D
-    {"tv", 3, 0, kTsMsMin, kTsMsMax, 110},     // T_v = 0.11 s
+    {"tv", 3, 0, kTvMsMinFirmware, kTsMsMax, 110},  // T_v = 0.11 s
     {"eps", 3, 0, 0, 1000, 1000},              // epsilon = 1
     {"w", 3, 0, 0, 5000, 0},                   // setpoint, V
     {"m", 3, 0, 0, 5000, 0},                   // manual output, V
     {"wsrc", kEnumeration, 2, 0, 1, 0},        // setpoint from the command line
 };
 
-// Enumeration choices, 13 bytes each: algo (5), mode (2), wsrc (2).
-const char kChoices[][13] PSC_FLASH = {"ps", "euler-pi", "euler-pid", "bilinear-pi", "bilinear-pid",
-                                       "manual", "auto", "uart", "pot"};
+// Enumeration choices, "\0"-separated: algo (5, from 0), mode (2, from 5), wsrc (2, from 7).
+const char kChoices[] PSC_FLASH = "ps\0euler-pi\0euler-pid\0bilinear-pi\0bilinear-pid\0manual\0auto\0uart\0pot";
 const uint8_t kChoiceStart[] PSC_FLASH = {0, 5, 7};
+
+// Powers of ten for format_decimal: digits by subtraction, not by 32-bit division (libgcc's takes ~650
+// cycles a digit: a `get` of every parameter would cost the controller samples at T_v = 1 ms).
+const uint32_t kPow10[10] PSC_FLASH = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000, 1000000000};
 
 const char kParseText[] PSC_FLASH = "ok\0bad number\0out of range\0unknown choice\0";
 
@@ -37,9 +47,10 @@ ParamInfo param_info(ParamId id) {
 }
 
 bool find_param(const char* name, ParamId& id) {
+    // every name in the table ends within its field, so a longer word cannot match
+    static_assert(sizeof kTable[0].name == 6, "names of at most 5 characters");
     for (uint8_t i = 0; i < kParamCount; ++i) {
-        const ParamInfo p = param_info(ParamId(i));
-        if (strncmp(p.name, name, sizeof p.name) == 0 && strlen(name) < sizeof p.name) {
+        if (psc_flash_strcmp(name, kTable[i].name) == 0) {
             id = ParamId(i);
             return true;
         }
@@ -50,8 +61,12 @@ bool find_param(const char* name, ParamId& id) {
 bool choice_name(ParamId id, int32_t value, char* buf) {
     const ParamInfo p = param_info(id);
     if (p.decimals != kEnumeration || value < p.min || value > p.max) return false;
-    const uint8_t start = psc_flash_byte(&kChoiceStart[p.choices]);
-    psc_flash_copy(buf, kChoices[start + value], 13);
+    const char* c = kChoices;
+    for (uint8_t i = uint8_t(psc_flash_byte(&kChoiceStart[p.choices]) + value); i; --i)
+        while (psc_flash_byte(c++)) {
+        }
+    while ((*buf++ = char(psc_flash_byte(c++))) != 0) {
+    }
     return true;
 }
 
@@ -103,18 +118,25 @@ uint8_t format_param(ParamId id, int32_t raw, char* buf) {
         if (!choice_name(id, raw, buf)) strcpy(buf, "?");
         return uint8_t(strlen(buf));
     }
-    // digits right to left, the point after `decimals` of them (every range starts at 0 or above)
-    char tmp[16];
-    uint8_t n = 0;
-    uint32_t u = uint32_t(raw);
-    while (u || n <= p.decimals) {
-        if (n == p.decimals && n) tmp[n++] = '.';
-        tmp[n++] = char('0' + u % 10);
-        u /= 10;
+    return format_decimal(uint32_t(raw), p.decimals, buf);  // every range starts at 0 or above
+}
+
+uint8_t format_decimal(uint32_t u, uint8_t decimals, char* buf) {
+    char* out = buf;
+    for (uint8_t i = 10; i--;) {
+        const uint32_t pow = psc_flash_u32(&kPow10[i]);
+        char d = '0';
+        while (u >= pow) {
+            u -= pow;
+            ++d;
+        }
+        if (d != '0' || out != buf || i <= decimals) {  // no leading zeros, but "0.037"
+            if (decimals && i == decimals - 1) *out++ = '.';
+            *out++ = d;
+        }
     }
-    for (uint8_t i = 0; i < n; ++i) buf[i] = tmp[n - 1 - i];
-    buf[n] = 0;
-    return n;
+    *out = 0;
+    return uint8_t(out - buf);
 }
 
 void default_params(ParamSet& s) {

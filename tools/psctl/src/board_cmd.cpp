@@ -31,7 +31,9 @@ void add_thin(CLI::App& app, GlobalOptions& g) {
             std::cout << connect(g)->command(line) << "\n";
         });
     };
-    plain("status", "the loop now: mode, setpoint, measurement, output, drops, reset cause", "status");
+    app.add_subcommand("status", "the loop now: mode, setpoint, measurement, output, drops, reset cause")->callback([&g] {
+        std::cout << status_text(connect(g)->command("status")) << "\n";  // reset=1 -> reset=power-on
+    });
     plain("save", "store the parameters in the EEPROM (power-cut safe)", "save");
     plain("load", "back to the saved parameters", "load");
     plain("defaults", "the documented default parameters (not saved)", "defaults");

@@ -4,6 +4,9 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "pscontrol/protocol_codes.hpp"
+#include "reply_decode.hpp"
+
 namespace psctl {
 
 bool parse_data_line(const std::string& line, DataLine& d) {
@@ -51,12 +54,16 @@ std::string seconds_text(double s) {  // "2", "0.5"
 }
 }  // namespace
 
-Device::Device(const std::string& port, double timeout_s) : port_(port), timeout_s_(timeout_s) {
+Device::Device(const std::string& port, double timeout_s, bool any_protocol) : port_(port), timeout_s_(timeout_s) {
     // A line may be half-typed on the device (a terminal before us): an empty line ends it, unanswered.
     port_.write("\n", timeout_s_);
     firmware_ = command("version");
-    if (firmware_.rfind("pscontrol ", 0) != 0)
+    if (!parse_firmware_id(firmware_, id_))
         throw LinkError(port + ": answers something else ('ok " + firmware_ + "' to version): not the pscontrol firmware");
+    if (id_.protocol != pscontrol::kProtocolVersion && !any_protocol)
+        throw LinkError(port + ": " + firmware_ + " speaks protocol p" + std::to_string(id_.protocol) +
+                        ", this psctl knows only p" + std::to_string(pscontrol::kProtocolVersion) +
+                        " (upload a matching firmware with psctl flash, or use the psctl of that firmware)");
 }
 
 bool Device::pump(double timeout_s) {
@@ -100,7 +107,7 @@ std::string Device::reply_line(const std::string& what) {
 std::string Device::command(const std::string& line) {
     port_.write(line + "\n", timeout_s_);
     const std::string r = reply_line(line);
-    if (r.rfind("err", 0) == 0) throw DeviceRefused("'" + line + "': " + (r.size() > 4 ? r.substr(4) : "refused"));
+    if (r.rfind("err", 0) == 0) throw DeviceRefused("'" + line + "': " + error_text(r));
     return r.size() > 3 ? r.substr(3) : "";
 }
 
@@ -116,7 +123,7 @@ std::vector<std::string> Device::events() {
         const auto l = port_.read_line(deadline);
         if (!l) throw LinkError(port_.path() + ": the event list stopped after " + std::to_string(out.size()) + " of " +
                                 std::to_string(n) + " lines");
-        if (l->rfind("ev ", 0) == 0) out.push_back(*l);
+        if (l->rfind("ev ", 0) == 0) out.push_back(event_text(*l));
     }
     return out;
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "reply_decode.hpp"
 #include "serial_port.hpp"
 
 namespace psctl {
@@ -25,12 +26,13 @@ bool parse_data_line(const std::string& line, DataLine& d);
 
 class Device {
 public:
-    // Opens the port and checks that a pscontrol firmware answers (`version`); LinkError otherwise.
-    explicit Device(const std::string& port, double timeout_s = 2.0);
+    // Opens the port and checks that a pscontrol firmware answers (`version`) with the protocol this psctl
+    // knows (any protocol: only that it is pscontrol, for `flash`); LinkError otherwise.
+    explicit Device(const std::string& port, double timeout_s = 2.0, bool any_protocol = false);
 
-    // Sends the command; returns the text after "ok " (DeviceRefused with the reason on err).
+    // Sends the command; returns the text after "ok " (DeviceRefused with the error's name on err).
     std::string command(const std::string& line);
-    // `events`: the reply's event lines.
+    // `events`: the reply's event lines, with the names ("ev seq=12 n=345 saved slot=0").
     std::vector<std::string> events();
     // Every parameter as the firmware prints it (`get`): name -> text.
     std::map<std::string, std::string> parameters();
@@ -43,7 +45,8 @@ public:
     // the mode) run, each still bounded by the timeout.
     void restoring() { port_.interruptible(false); }
     const std::string& port() const { return port_.path(); }
-    const std::string& firmware() const { return firmware_; }
+    const std::string& firmware() const { return firmware_; }  // "pscontrol 0.2.0 p2 atmega88"
+    const FirmwareId& id() const { return id_; }
 
 private:
     std::string reply_line(const std::string& what);
@@ -51,6 +54,7 @@ private:
     double timeout_s_;
     std::function<void(const DataLine&)> sink_;
     std::string firmware_;
+    FirmwareId id_;
 };
 
 }  // namespace psctl

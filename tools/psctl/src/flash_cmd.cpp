@@ -25,7 +25,11 @@ void flash_cmd(const GlobalOptions& g, const std::string& hex, const std::string
     std::unique_ptr<Device> d;
     std::unique_ptr<SerialPort> held;  // the lock alone, when no application answered
     try {
-        d = std::make_unique<Device>(g.port, 1.0);
+        d = std::make_unique<Device>(g.port, 1.0, true);  // any protocol: an old firmware is upgraded too
+        // a board that names its chip (protocol 2 on) must be the --part chip: refused before the reset
+        if (!d->id().mcu.empty() && d->id().mcu != area.mcu)
+            throw std::invalid_argument("--part " + part + " is the " + area.mcu + ", but the board on " + g.port +
+                                        " is an " + d->id().mcu + " (" + d->firmware() + ")");
         d->command("boot");  // "ok boot": the application resets into the bootloader, which listens 8 s
         std::cout << "psctl: " << d->firmware() << " on " << g.port << " entered its bootloader\n";
     } catch (const LinkError& e) {

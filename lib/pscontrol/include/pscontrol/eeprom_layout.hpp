@@ -64,10 +64,7 @@ enum class EventKind : uint8_t {
     upgraded,    // the bootloader has just written a new application
     count
 };
-#if !defined(__AVR__)
-const char* event_name(EventKind k);
-#endif
-void event_name_copy(EventKind k, char* buf);  // buf >= 16
+// The names (host only): pscontrol/protocol_codes.hpp.
 
 struct Event {
     uint16_t seq;

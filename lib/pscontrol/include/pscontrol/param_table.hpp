@@ -37,6 +37,9 @@ const char* parse_result_text(ParseResult r);
 ParseResult parse_param(ParamId id, const char* text, int32_t& raw);
 // raw -> "1.250" / "ps"; returns the length written (buf >= 16 bytes).
 uint8_t format_param(ParamId id, int32_t raw, char* buf);
+// u in decimal with `decimals` digits after a point ("0.037" for 37, 3; "42" for 42, 0); returns the
+// length written (buf >= 12 bytes).
+uint8_t format_decimal(uint32_t u, uint8_t decimals, char* buf);
 
 // The whole set, as stored and as the shell shows it.
 struct ParamSet {
