@@ -68,7 +68,7 @@ void err(Err e) { err(uint8_t(e)); }
 
 void put_param(ParamId id) {
     line_c(' ');
-    line_s(param_info(id).name);
+    line_P(param_name(id));
     line_c('=');
     char v[16];
     format_param(id, control_params().get(id), v);

@@ -46,6 +46,8 @@ ParamInfo param_info(ParamId id) {
     return p;
 }
 
+const char* param_name(ParamId id) { return kTable[uint8_t(id) < kParamCount ? uint8_t(id) : 0].name; }
+
 bool find_param(const char* name, ParamId& id) {
     // every name in the table ends within its field, so a longer word cannot match
     static_assert(sizeof kTable[0].name == 6, "names of at most 5 characters");
@@ -58,14 +60,19 @@ bool find_param(const char* name, ParamId& id) {
     return false;
 }
 
-bool choice_name(ParamId id, int32_t value, char* buf) {
-    const ParamInfo p = param_info(id);
-    if (p.decimals != kEnumeration || value < p.min || value > p.max) return false;
+// The text of choice `value` of enumeration p, where it is (in flash on the AVR).
+static const char* choice_text(const ParamInfo& p, int32_t value) {
     const char* c = kChoices;
     for (uint8_t i = uint8_t(psc_flash_byte(&kChoiceStart[p.choices]) + value); i; --i)
         while (psc_flash_byte(c++)) {
         }
-    while ((*buf++ = char(psc_flash_byte(c++))) != 0) {
+    return c;
+}
+
+bool choice_name(ParamId id, int32_t value, char* buf) {
+    const ParamInfo p = param_info(id);
+    if (p.decimals != kEnumeration || value < p.min || value > p.max) return false;
+    for (const char* c = choice_text(p, value); (*buf++ = char(psc_flash_byte(c++))) != 0;) {
     }
     return true;
 }
@@ -81,10 +88,8 @@ const char* parse_result_text(ParseResult r) {  // in flash on the AVR, like sta
 ParseResult parse_param(ParamId id, const char* text, int32_t& raw) {
     const ParamInfo p = param_info(id);
     if (p.decimals == kEnumeration) {
-        char name[13];
         for (int32_t v = p.min; v <= p.max; ++v) {
-            choice_name(id, v, name);
-            if (strcmp(name, text) == 0) {
+            if (psc_flash_strcmp(text, choice_text(p, v)) == 0) {
                 raw = v;
                 return ParseResult::ok;
             }

@@ -24,6 +24,8 @@ constexpr uint8_t kEnumeration = 0xFF;
 
 // Reads entry `id` of the table (from flash on the AVR).
 ParamInfo param_info(ParamId id);
+// The name of entry `id`, where it is: in flash on the AVR (read it with pgm_read_byte / line_P).
+const char* param_name(ParamId id);
 // Finds a parameter by name; returns false if there is none.
 bool find_param(const char* name, ParamId& id);
 
