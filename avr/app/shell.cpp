@@ -36,6 +36,8 @@ uint8_t g_saved;     // a finished save waiting for room to answer: 1 written, 2
 uint8_t g_saved_slot;
 uint16_t g_saved_seq;
 
+const char kIdent[] PROGMEM = " " PSCONTROL_IDENT;  // `version` and the greeting
+
 // Commands, in Cmd order; "\0"-separated in flash.
 enum Cmd : uint8_t { c_get, c_set, c_mode, c_status, c_save, c_load, c_defaults, c_events, c_log, c_version,
                      c_boot, c_none };
@@ -284,7 +286,7 @@ void run(char* s) {
         }
         case c_version:
             ok();
-            line_P(PSTR(" " PSCONTROL_IDENT));
+            line_P(kIdent);
             line_send();
             return;
         case c_boot:
@@ -330,7 +332,10 @@ void receive() {
 }  // namespace
 
 void shell_init() {
-    uart_write_P(PSTR("ok " PSCONTROL_IDENT " ready\r\n"));
+    ok();
+    line_P(kIdent);
+    line_P(PSTR(" ready"));
+    line_send();  // queued; it goes out once interrupts are on
 }
 
 void shell_service() {

@@ -416,8 +416,10 @@ TEST(Bootloader, ATruncatedImageOverAnOlderApplicationStaysInTheBootloader) {
 
 TEST(Bootloader, APaddedImageStaysInTheBootloader) {
     const auto image = stk::read_hex(APP_HEX);
-    ASSERT_LT(image.size() % kPage + 40, kPage);  // the first padding stays inside the last page
-    for (size_t pad : {size_t(40), size_t(300)}) {
+    // the first padding stays inside the last page, whatever the image's size (when it leaves room), the
+    // second crosses pages
+    const size_t in_page = kPage - 1 - image.size() % kPage;
+    for (size_t pad : {in_page ? in_page : size_t(1), size_t(300)}) {
         ProductBoard b("");
         auto padded = image;
         padded.resize(image.size() + pad, 0x00);  // e.g. objcopy --pad-to (gap fill 0)
