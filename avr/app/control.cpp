@@ -25,11 +25,8 @@ struct Control {
 
 __attribute__((noinline)) int16_t counts_of(ParamId id) { return mv_to_counts(g_c.params.get(id)); }
 
-// The law of a set, configured only if it is valid: nullptr, else the reason (in flash).
-const char* configure(const ParamSet& p) {
-    const Status s = g_c.ctl.configure(param_algorithm(p), controller_params(p));
-    return s == Status::ok ? nullptr : status_text(s);
-}
+// The law of a set, configured only if it is valid: Status::ok, else the law's refusal.
+Status configure(const ParamSet& p) { return g_c.ctl.configure(param_algorithm(p), controller_params(p)); }
 
 // The sampler, the setpoint, the mode and the manual output follow the set in force.
 void apply() {
@@ -58,7 +55,7 @@ void control_init(const ParamSet& p) {
     Control& c = g_c;
     c.quiet_ms = kSatEventMs;  // the first one is logged
     c.ctl.set_limits(0, 1024);
-    if (control_replace(p)) {  // a stored set the law refuses (cannot happen for a valid record): defaults
+    if (control_replace(p) != Status::ok) {  // a stored set the law refuses (cannot happen for a valid record): defaults
         default_params(c.params);
         configure(c.params);
         apply();
@@ -68,24 +65,26 @@ void control_init(const ParamSet& p) {
 
 const ParamSet& control_params() { return g_c.params; }
 
-const char* control_set(ParamId id, int32_t raw) {
+Status control_set(ParamId id, int32_t raw) {
     if (is_law(id)) {
         ParamSet p = g_c.params;
         p.set(id, raw);
-        if (const char* err = configure(p)) return err;
+        const Status err = configure(p);
+        if (err != Status::ok) return err;
     }
     g_c.params.set(id, raw);
     apply();
     if (id == ParamId::mode) event(raw ? EventKind::mode_auto : EventKind::mode_manual);
     else event(EventKind::param_changed, uint8_t(id));
-    return nullptr;
+    return Status::ok;
 }
 
-const char* control_replace(const ParamSet& p) {
-    if (const char* err = configure(p)) return err;
+Status control_replace(const ParamSet& p) {
+    const Status err = configure(p);
+    if (err != Status::ok) return err;
     g_c.params = p;
     apply();
-    return nullptr;
+    return Status::ok;
 }
 
 void control_service() {

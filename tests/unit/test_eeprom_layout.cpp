@@ -5,6 +5,7 @@
 #include <random>
 
 #include "pscontrol/eeprom_layout.hpp"
+#include "pscontrol/protocol_codes.hpp"  // event_name
 
 using namespace pscontrol;
 
@@ -163,16 +164,17 @@ TEST(EepromLayout, EventEntriesRoundTripAndTornOnesAreRejected) {
     EXPECT_STREQ(event_name(EventKind::reset_watchdog), "watchdog");
 }
 
+// The names live host-side in pscontrol/protocol_codes.hpp (the firmware sends the numbers, which are also
+// the ring's kind bytes).
 TEST(EepromLayout, EveryEventKindHasItsDocumentedName) {
     const char* want[] = {"none",     "power-on",       "external", "brown-out", "watchdog", "mode-auto",
                           "mode-manual", "param",       "saved",    "loaded",    "defaults", "eeprom-blank",
                           "eeprom-corrupt", "sat-high", "sat-low",  "sat-left",  "bootloader", "upgraded"};
     ASSERT_EQ(sizeof want / sizeof *want, size_t(EventKind::count));
     for (uint8_t k = 0; k < uint8_t(EventKind::count); ++k) {
+        ASSERT_NE(event_name(EventKind(k)), nullptr) << int(k);
         EXPECT_STREQ(event_name(EventKind(k)), want[k]);
-        char buf[16];
-        event_name_copy(EventKind(k), buf);
-        EXPECT_STREQ(buf, want[k]);
     }
-    EXPECT_STREQ(event_name(EventKind::count), "none");  // out of range
+    EXPECT_EQ(event_name(EventKind::count), nullptr);  // out of range: no name (psctl prints kind-N)
+    EXPECT_EQ(event_name(EventKind(0xFF)), nullptr);
 }

@@ -24,6 +24,8 @@ constexpr uint8_t kEnumeration = 0xFF;
 
 // Reads entry `id` of the table (from flash on the AVR).
 ParamInfo param_info(ParamId id);
+// The name of entry `id`, where it is: in flash on the AVR (read it with pgm_read_byte / line_P).
+const char* param_name(ParamId id);
 // Finds a parameter by name; returns false if there is none.
 bool find_param(const char* name, ParamId& id);
 
@@ -37,6 +39,9 @@ const char* parse_result_text(ParseResult r);
 ParseResult parse_param(ParamId id, const char* text, int32_t& raw);
 // raw -> "1.250" / "ps"; returns the length written (buf >= 16 bytes).
 uint8_t format_param(ParamId id, int32_t raw, char* buf);
+// u in decimal with `decimals` digits after a point ("0.037" for 37, 3; "42" for 42, 0); returns the
+// length written (buf >= 12 bytes).
+uint8_t format_decimal(uint32_t u, uint8_t decimals, char* buf);
 
 // The whole set, as stored and as the shell shows it.
 struct ParamSet {
