@@ -9,10 +9,10 @@
 
 void control_init(const pscontrol::ParamSet& p);
 const pscontrol::ParamSet& control_params();
-// Sets one parameter and applies it. Returns nullptr on success, else the reason (in flash).
-const char* control_set(pscontrol::ParamId id, int32_t raw);
+// Sets one parameter and applies it; anything but Status::ok is the law's refusal (nothing changed).
+pscontrol::Status control_set(pscontrol::ParamId id, int32_t raw);
 // Replaces the whole set (load, defaults); the same result convention.
-const char* control_replace(const pscontrol::ParamSet& p);
+pscontrol::Status control_replace(const pscontrol::ParamSet& p);
 void control_service();  // call every main-loop pass
 
 // One control step, as the data line shows it (docs/protocol.md) in counts of 5 V / 1024.

@@ -50,6 +50,8 @@ bool store_save_begin(const ParamSet& p) {
     return true;
 }
 
+bool store_busy() { return g_store.state != Save::idle; }
+
 bool store_service(bool& ok, uint8_t& slot, uint16_t& seq) {
     Store& s = g_store;
     if (s.state == Save::idle) return false;

@@ -2,28 +2,9 @@
 
 #include <string.h>
 
-#include "pscontrol/flash_data.hpp"
-
 namespace pscontrol {
-namespace {
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the record is the ParamSet's little-endian memory image");
-
-// "\0"-separated, in EventKind order: 16 bytes a name would waste 120 bytes of flash.
-const char kEventNames[] PSC_FLASH =
-    "none\0power-on\0external\0brown-out\0watchdog\0mode-auto\0mode-manual\0param\0saved\0loaded\0"
-    "defaults\0eeprom-blank\0eeprom-corrupt\0sat-high\0sat-low\0sat-left\0bootloader\0upgraded";
-
-const char* event_name_at(EventKind k) {
-    uint8_t i = uint8_t(k) < uint8_t(EventKind::count) ? uint8_t(k) : 0;
-    const char* p = kEventNames;
-    while (i--)
-        while (psc_flash_byte(p++)) {
-        }
-    return p;
-}
-
-}  // namespace
 
 uint16_t crc16_ccitt(const uint8_t* data, uint16_t n, uint16_t crc) {
     while (n--) {
@@ -72,15 +53,6 @@ int newest_slot(RecordStatus a, uint16_t seq_a, RecordStatus b, uint16_t seq_b) 
     if (vb) return 1;
     return -1;
 }
-
-void event_name_copy(EventKind k, char* buf) {
-    for (const char* p = event_name_at(k); (*buf++ = char(psc_flash_byte(p++))) != 0;) {
-    }
-}
-
-#if !defined(__AVR__)
-const char* event_name(EventKind k) { return event_name_at(k); }
-#endif
 
 namespace {
 uint8_t event_check(const uint8_t* b) {
