@@ -27,4 +27,19 @@ constexpr double kPlantR = 10e3;
 constexpr double kPlantC = 50e-6;
 constexpr double kLoadR = 20e3;
 
+
+// The operator panel (docs/panel.md): an HD44780-compatible 2 x 16 character LCD in 4-bit mode, write
+// only (R/W tied low: the datasheet's delays, never the busy flag), and the buttons S1..S4, which share
+// the LCD's data lines. A pressed button pulls its line low; the lines are read with E low, PC0..PC3 as
+// inputs with pull-ups, after a short settling delay.
+constexpr uint8_t kLcdDataPortCShift = 0;     // D4..D7 = PC0..PC3
+constexpr uint8_t kLcdDataPortCMask = 0x0F;
+constexpr uint8_t kLcdRsPortDBit = 4;         // RS = PD4
+constexpr uint8_t kLcdEPortDBit = 7;          // E = PD7
+constexpr uint8_t kLcdColumns = 16;
+constexpr uint8_t kLcdRows = 2;
+constexpr uint8_t kButtonCount = 4;
+constexpr uint8_t kButtonPortCBit[kButtonCount] = {0, 1, 2, 3};  // S1..S4 = PC0..PC3
+constexpr uint8_t kButtonSettleMicroseconds = 5;  // after switching PC0..PC3 to inputs, before reading
+
 }  // namespace board
