@@ -71,6 +71,9 @@ if(AVR_MCU STREQUAL "atmega88")
   # Test image of the simavr harness (tests/sim).
   add_executable(harness_probe ${PSC_ROOT}/tests/sim/firmware/harness_probe.cpp)
   psc_avr_image(harness_probe)
+  # ... and of its LCD and buttons (tests/sim/test_lcd.cpp).
+  add_executable(lcd_probe ${PSC_ROOT}/tests/sim/firmware/lcd_probe.cpp)
+  psc_avr_image(lcd_probe)
 
   # The size probe: the application linked with enlarged memory regions, so that its bytes per module
   # (build/fw/pscontrol-sizeprobe.modules.txt) are known also when the product image no longer fits and

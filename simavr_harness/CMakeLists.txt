@@ -9,14 +9,19 @@ if(NOT SIMAVR_FOUND OR NOT SIMAVRPARTS_FOUND)
           "above). On Debian 12 install: libsimavr-dev libsimavrparts1 libgl-dev pkg-config (./run does).")
 endif()
 find_package(Threads REQUIRED)
+find_package(PNG REQUIRED)  # the LCD picture (Debian: libpng-dev)
 add_library(pssim STATIC
   src/adc_feed.cpp
   src/board.cpp
+  src/buttons.cpp
   src/device_facts.cpp
   src/eeprom.cpp
   src/fuse_reads.cpp
   src/fuses.cpp
   src/ihex.cpp
+  src/lcd.cpp
+  src/lcd_png.cpp
+  src/part_chatter.cpp
   src/plant_spec.cpp
   src/pwm_output.cpp
   src/runner.cpp
@@ -25,8 +30,8 @@ add_library(pssim STATIC
   src/uart.cpp
   src/vcd.cpp)
 target_include_directories(pssim PUBLIC include)
-target_link_libraries(pssim PUBLIC psdesign PkgConfig::SIMAVR PkgConfig::SIMAVRPARTS elf Threads::Threads util)
+target_link_libraries(pssim PUBLIC psdesign PkgConfig::SIMAVR PkgConfig::SIMAVRPARTS elf PNG::PNG Threads::Threads util)
 
-add_executable(pssim_cli tools/pssim_main.cpp)
+add_executable(pssim_cli tools/pssim_main.cpp tools/key_input.cpp tools/lcd_outputs.cpp)
 set_target_properties(pssim_cli PROPERTIES OUTPUT_NAME pssim)
 target_link_libraries(pssim_cli PRIVATE pssim)

@@ -25,6 +25,8 @@ Board::Board(const BoardOptions& o) : opt_(o), sim_(board::kCpuHz, resolve_mcu(o
     adc_ = std::make_unique<AdcFeed>(sim_);
     uart_ = std::make_unique<Uart>(sim_, board::kUartBaud);
     eeprom_ = std::make_unique<Eeprom>(sim_);
+    lcd_ = std::make_unique<Lcd>(sim_);
+    buttons_ = std::make_unique<Buttons>(sim_);
     plant_ = std::make_unique<psdesign::RcPlant>(board::kPlantR, board::kPlantC);
     pwm_->on_edge([this](uint64_t cycle, bool level) {
         plant_->set_input(sim_.cycles_to_seconds(cycle), level ? kHigh : 0.0);
@@ -53,6 +55,7 @@ void Board::start() {
     if (!opt_.eeprom_file.empty()) eeprom_->load_file(opt_.eeprom_file);
     initial_plant_ = plant_->clone();
     sim_.power_on();
+    lcd_->power_on();
 }
 
 void Board::save_eeprom() const {
@@ -62,6 +65,7 @@ void Board::save_eeprom() const {
 void Board::power_cycle() {
     save_eeprom();
     sim_.power_on();
+    lcd_->power_on();
 }
 
 // Data lines are label:value pairs (Arduino Serial Plotter style); w and m are in mV.

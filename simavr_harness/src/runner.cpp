@@ -1,8 +1,5 @@
 #include "pssim/runner.hpp"
 
-#include <simavr/avr_ioport.h>
-#include <simavr/sim_avr.h>
-
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -34,11 +31,6 @@ double y_at(const std::vector<TraceRow>& tr, double t) {
         y = r.y_V;
     }
     return y;
-}
-
-void press_button(Board& b, int n, bool pressed) {
-    // MiniMEXLE buttons pull PC0..PC3 low when pressed
-    avr_raise_irq(avr_io_getirq(b.sim().avr(), AVR_IOCTL_IOPORT_GETIRQ('C'), n), pressed ? 0 : 1);
 }
 
 // The firmware's replies matched to the scenario's uart lines: the firmware answers each command with
@@ -116,8 +108,8 @@ RunResult run_scenario(Board& board, const Scenario& sc, double duration_s, doub
             case Event::Kind::load_on: board.set_load(true, e.value); break;
             case Event::Kind::load_off: board.set_load(false, 0); break;
             case Event::Kind::adc: board.adc().set_constant(uint8_t(e.channel), e.value); break;
-            case Event::Kind::button_press: press_button(board, e.channel, true); break;
-            case Event::Kind::button_release: press_button(board, e.channel, false); break;
+            case Event::Kind::button_press: board.set_button(e.channel, true); break;
+            case Event::Kind::button_release: board.set_button(e.channel, false); break;
             case Event::Kind::power_cycle:
                 board.power_cycle();
                 matcher->pending.clear();

@@ -18,6 +18,14 @@ double parse_number(const std::string& s, const std::string& where, const char* 
     return v;
 }
 
+constexpr double kDefaultPress_s = 0.1;
+
+// S1..S4 -> 0..3
+int button_number(const std::string& name, const std::string& where) {
+    if (name.size() == 2 && name[0] == 'S' && name[1] >= '1' && name[1] <= '4') return name[1] - '1';
+    throw InputError(where + ": button '" + name + "' is not one of S1..S4");
+}
+
 // fig12 (Chamraz Fig. 12): K_R = 1, T_I = 0.5 s, T_v = 0.11 s, eps = 1; 0 -> 3 V, then 3 -> 1 V.
 const char* const kFig12 =
     "0.02 uart log on\n"
@@ -114,6 +122,18 @@ Scenario parse_scenario_text(const std::string& text, const std::string& origin)
             if (args[1] == "press") e.kind = Event::Kind::button_press;
             else if (args[1] == "release") e.kind = Event::Kind::button_release;
             else throw InputError(where + ": 'button N' takes 'press' or 'release'");
+        } else if (cmd == "press" || cmd == "hold") {
+            // two events: the press at t, the release `duration` later
+            if (args.empty() || args.size() > 2 || (cmd == "hold" && args.size() != 2))
+                throw InputError(where + ": '" + cmd + "' takes a button S1..S4 and " +
+                                 (cmd == "hold" ? "a duration in s" : "an optional duration in s (default 0.1)"));
+            e.channel = button_number(args[0], where);
+            const double dur = args.size() > 1 ? parse_number(args[1], where, "duration") : kDefaultPress_s;
+            if (!(dur > 0)) throw InputError(where + ": the duration must be positive");
+            e.kind = Event::Kind::button_press;
+            sc.events.push_back(e);
+            e.kind = Event::Kind::button_release;
+            e.t += dur;
         } else if (cmd == "power-cycle") {
             need(0, 0);
             e.kind = Event::Kind::power_cycle;
@@ -125,7 +145,7 @@ Scenario parse_scenario_text(const std::string& text, const std::string& origin)
             e.kind = Event::Kind::end;
         } else {
             throw InputError(where + ": unknown command '" + cmd +
-                             "' (uart, load, adc, button, power-cycle, reset, end)");
+                             "' (uart, load, adc, button, press, hold, power-cycle, reset, end)");
         }
         sc.events.push_back(e);
     }

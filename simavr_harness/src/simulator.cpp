@@ -142,6 +142,7 @@ struct Simulator::ResetHook {
         avr_ioctl(s->avr_, AVR_IOCTL_UART_SET_FLAGS('0'), &f);
         for (auto& t : s->timers_) t->arm();
         s->arm_chunk_bound();
+        for (auto& fn : s->reset_listeners_) fn();
     }
 };
 
@@ -310,6 +311,10 @@ void Simulator::arm_chunk_bound() {
 }
 
 void Simulator::at_cycle(uint64_t cycle, std::function<void()> fn) {
+    // fired timers are dead (simavr has dropped them): drop them too, or a long run keeps every one
+    if (timers_.size() >= 256)
+        timers_.erase(std::remove_if(timers_.begin(), timers_.end(), [](const std::unique_ptr<Timer>& x) { return !x->alive; }),
+                      timers_.end());
     auto t = std::make_unique<Timer>();
     t->sim = this;
     t->at = cycle;

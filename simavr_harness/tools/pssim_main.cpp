@@ -15,6 +15,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "key_input.hpp"
+#include "lcd_outputs.hpp"
 #include "pssim/board.hpp"
 #include "pssim/plant_spec.hpp"
 #include "pssim/runner.hpp"
@@ -110,6 +112,8 @@ struct Options {
     std::vector<std::string> sets;
     double duration = 0, speed = 1.0, dt = 0.001;  // duration 0: not given (the scenario's end / until killed)
     bool strict = false, bench = false, verbose = false;
+    pssim_cli::LcdOptions lcd;
+    std::string lcd_png_at;  // as given, checked by check_lcd_options
 };
 
 // The same image and the same UART input, but no plant, no ADC feed, no PWM capture, no trace: what
@@ -149,9 +153,11 @@ int run(const Options& o) {
         names.insert(s.substr(0, eq));
     }
     sc = without_settings(sc, names);
+    pssim_cli::check_lcd_options(o.lcd, o.lcd_png_at, o.duration > 0 ? o.duration : o.pty.empty() ? sc.end_time() : 0);
 
     pssim::Board board(bo);
     board.use_plant(std::move(plant));
+    pssim_cli::LcdOutputs lcd(board, o.lcd);
     if (o.verbose)
         board.uart().on_line([](double t, const std::string& line) {
             // bytes outside printable ASCII (a bootloader's binary replies, NUL) as \xNN
@@ -174,9 +180,13 @@ int run(const Options& o) {
         board.set_recording(!o.csv.empty() || !o.vcd.empty());  // hours of PWM edges otherwise
         std::signal(SIGINT, [](int) { g_interrupted = 1; });
         std::signal(SIGTERM, [](int) { g_interrupted = 1; });
-        while (!g_interrupted && (o.duration <= 0 || board.sim().time() < o.duration))
+        pssim_cli::KeyInput keys(board);
+        while (!g_interrupted && (o.duration <= 0 || board.sim().time() < o.duration)) {
+            keys.poll();
             if (!board.sim().run_for(0.01)) break;
+        }
         board.save_eeprom();
+        lcd.finish();
         if (!o.csv.empty()) pssim::write_csv(o.csv, board.trace(o.dt));
         if (!o.vcd.empty()) board.write_vcd(o.vcd, o.dt);
         return board.sim().stopped() ? 1 : 0;
@@ -187,6 +197,7 @@ int run(const Options& o) {
     pssim::RunResult r = pssim::run_scenario(board, sc, o.duration, o.dt);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     board.save_eeprom();
+    lcd.finish();
 
     if (!o.csv.empty()) pssim::write_csv(o.csv, board.trace(o.dt));
     if (!o.vcd.empty()) board.write_vcd(o.vcd, o.dt);
@@ -271,7 +282,7 @@ int main(int argc, char** argv) {
     app.add_option("--json", o.json, "metrics as one JSON object");
     app.add_option("--vcd", o.vcd, "value change dump for GTKWave");
     app.add_option("--plot", o.plot, "PNG of w, y and u against time (gnuplot)");
-    app.add_option("--pty", o.pty, "expose UART0 as a pseudo-terminal linked from PATH, run in real time");
+    app.add_option("--pty", o.pty, "expose UART0 as a pseudo-terminal linked from PATH, run in real time; keys 1..4 press S1..S4");
     app.add_option("--speed", o.speed, "real-time factor with --pty")->capture_default_str()->check(finite_positive());
     app.add_option("--dt", o.dt, "trace step [s]")->capture_default_str()->check(finite_range(1e-5, 1.0));
     app.add_option("--plant", o.plant, "rc | first:K,T | fopdt:K,L,T | second:K,wn,zeta")->capture_default_str();
@@ -280,6 +291,13 @@ int main(int argc, char** argv) {
     app.add_flag("--strict", o.strict, "fail when the firmware uses Timer1 in a way simavr 1.6 emulates wrongly");
     app.add_flag("-v,--verbose", o.verbose, "print every line the firmware sends, with its simulated time (other bytes as \\xNN)");
     app.add_flag("--bench", o.bench, "print simulated seconds per wall second, harness vs bare libsimavr");
+    app.add_flag("--lcd", o.lcd.print, "print the LCD's two lines on every change: t=1.234 |line 0|line 1|");
+    app.add_option("--lcd-trace", o.lcd.trace, "write the same time-stamped LCD lines into FILE");
+    app.add_option("--lcd-png", o.lcd.png, "PNG of the LCD's final screen (or the one at --lcd-png-at)");
+    app.add_option("--lcd-png-at", o.lcd_png_at, "simulated time T [s] of the --lcd-png picture");
+    app.footer("Keys with --pty: typed on the terminal running pssim, 1 2 3 4 press the buttons S1 S2 S3 S4\n"
+               "(MENU, MINUS, PLUS, OK) for 0.15 s each. Scenario lines press them too: '2.0 press S2 0.15',\n"
+               "'2.0 hold S3 1.2' (docs/simulation.md).");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -292,6 +310,7 @@ int main(int argc, char** argv) {
     }
     if (!firmware_opt.empty()) o.firmware = firmware_opt == "none" ? "" : firmware_opt;
     if (!bootloader_opt.empty()) o.bootloader = bootloader_opt == "none" ? "" : bootloader_opt;
+    if (!o.lcd_png_at.empty()) o.lcd.png_at = std::strtod(o.lcd_png_at.c_str(), nullptr);  // checked in run()
     try {
         if (!o.firmware.empty()) require_file("--firmware", o.firmware, "image");
         if (!o.bootloader.empty()) require_file("--bootloader", o.bootloader, "image");

@@ -1,9 +1,11 @@
 # Harness tests: plants against closed forms; the harness with the probe image in simavr; the CLI.
-add_executable(sim_tests test_plants.cpp test_harness.cpp test_pssim_cli.cpp test_bootloader.cpp test_devices.cpp)
+add_executable(sim_tests test_plants.cpp test_harness.cpp test_pssim_cli.cpp test_bootloader.cpp test_devices.cpp
+                         test_lcd.cpp test_lcd_cli.cpp)
 target_link_libraries(sim_tests PRIVATE pssim GTest::gtest_main)
 target_include_directories(sim_tests PRIVATE ../support ${CMAKE_SOURCE_DIR}/bootloader)  # boot_format.h
 target_compile_definitions(sim_tests PRIVATE PROBE_ELF="${FW_OUTPUT_DIR}/harness_probe.elf"
                                              PROBE_HEX="${FW_OUTPUT_DIR}/harness_probe.hex"
+                                             LCD_PROBE_ELF="${FW_OUTPUT_DIR}/lcd_probe.elf"
                                              PSSIM_BIN="$<TARGET_FILE:pssim_cli>"
                                              BOOT_M88_HEX="${FW_OUTPUT_DIR}/psboot-atmega88.hex"
                                              BOOT_M168_HEX="${FW_OUTPUT_DIR}/psboot-atmega168.hex"

@@ -1,6 +1,7 @@
 // The simulated MiniMEXLE: the ATmega88 with the parts wired as on the board (avr/board/board_map.hpp):
 // OC1A drives the plant (the RC by default), the plant's output feeds ADC5, ADC4 carries the optional
-// setpoint potentiometer, UART0 at 38400 baud, the EEPROM backed by a file.
+// setpoint potentiometer, UART0 at 38400 baud, the EEPROM backed by a file, the 2 x 16 LCD and the
+// buttons S1..S4 on the LCD's data lines (lcd.hpp, buttons.hpp).
 //
 // The run is recorded as events (every PWM edge, ADC sample, load change and firmware data line); the
 // trace at a fixed step and the VCD are produced afterwards by replaying the plant from its initial
@@ -15,7 +16,9 @@
 
 #include "psdesign/plant.hpp"
 #include "pssim/adc_feed.hpp"
+#include "pssim/buttons.hpp"
 #include "pssim/eeprom.hpp"
+#include "pssim/lcd.hpp"
 #include "pssim/pwm_output.hpp"
 #include "pssim/simulator.hpp"
 #include "pssim/uart.hpp"
@@ -48,6 +51,10 @@ public:
     AdcFeed& adc() { return *adc_; }
     PwmOutput& pwm() { return *pwm_; }
     Eeprom& eeprom() { return *eeprom_; }
+    Lcd& lcd() { return *lcd_; }
+    // S1..S4 (n 0..3, board_map's kButtonPortCBit): pressed pulls the line low (buttons.hpp).
+    void set_button(int n, bool pressed) { buttons_->set(n, pressed); }
+    bool button(int n) const { return buttons_->pressed(n); }
     psdesign::Plant& plant() { return *plant_; }
 
     // Replaces the RC by another plant (before start()).
@@ -57,7 +64,7 @@ public:
     void set_setpoint_voltage(double volts);  // the potentiometer on ADC4
 
     void start();        // EEPROM file loaded, power-on reset
-    void power_cycle();  // EEPROM saved to its file, power-on reset (EEPROM and flash kept)
+    void power_cycle();  // EEPROM saved to its file, power-on reset of the AVR and the LCD (EEPROM, flash kept)
     void save_eeprom() const;
     bool run_until(double t_s) { return sim_.run_until(t_s); }
 
@@ -76,6 +83,8 @@ private:
     std::unique_ptr<AdcFeed> adc_;
     std::unique_ptr<Uart> uart_;
     std::unique_ptr<Eeprom> eeprom_;
+    std::unique_ptr<Lcd> lcd_;
+    std::unique_ptr<Buttons> buttons_;
     std::unique_ptr<psdesign::Plant> plant_, initial_plant_;
     bool load_on_ = false, recording_ = true;
     double w_V_, m_V_;

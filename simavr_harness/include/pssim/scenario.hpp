@@ -6,6 +6,9 @@
 //   6.0  load off
 //   1.0  adc 4 2.5                   set an analog input (channel 0..7) to a voltage
 //   2.0  button 0 press              press / release a MiniMEXLE button (0..3, PC0..PC3, active low)
+//   2.0  press S2 0.15               press S2 (S1..S4 = buttons 0..3), release it 0.15 s later
+//                                    (the duration is optional, 0.1 s by default)
+//   2.0  hold S3 1.2                 the same, the duration required (a held button, e.g. to repeat)
 //   4.0  power-cycle                 power off and on (EEPROM kept, saved to --eeprom)
 //   4.5  reset                       external reset (the reset button)
 //   9.5  end                         stop the run

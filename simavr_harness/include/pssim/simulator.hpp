@@ -102,6 +102,8 @@ public:
 
     // Calls fn once at an absolute cycle (>= now).
     void at_cycle(uint64_t cycle, std::function<void()> fn);
+    // Calls fn inside every avr_reset (power-on, external, watchdog), after simavr's own modules.
+    void on_reset(std::function<void()> fn) { reset_listeners_.push_back(std::move(fn)); }
 
     StackReport stack_report() const;
     std::string state_name() const;
@@ -144,6 +146,7 @@ private:
     Fuses fuses_;
     std::vector<std::string> warnings_;
     std::function<void(uint32_t, uint64_t)> instruction_hook_;
+    std::vector<std::function<void()>> reset_listeners_;
     std::string app_path_;
 };
 
