@@ -31,6 +31,7 @@ struct Wire {
     Lcd* lcd;
     avr_irq_t* to;
     bool enable;
+    uint32_t level = 0;  // E: the AVR's level
 };
 
 struct Lcd::Part {
@@ -41,8 +42,16 @@ struct Lcd::Part {
     static void forward(avr_irq_t*, uint32_t v, void* param) {
         auto* w = static_cast<Wire*>(param);
         const uint32_t level = v & 1;
-        if (w->enable && level && !(w->to->value & 1)) w->lcd->on_enable_rise();
-        avr_raise_irq(w->to, level);
+        if (!w->enable) return avr_raise_irq(w->to, level);
+        // The chip latches D4..D7 and RS as E falls; the part samples them 1 cycle after E rises.
+        // So the part sees E as a short pulse at the AVR's falling edge: it then samples the lines as
+        // they were when E fell (its 1-cycle timer runs before the AVR's next instruction).
+        if (level == w->level) return;
+        w->level = level;
+        if (level) return;
+        w->lcd->on_enable_fall();
+        avr_raise_irq(w->to, 1);
+        avr_raise_irq(w->to, 0);
     }
     // The part raises BUSY after it has executed a whole byte (both nibbles in 4-bit mode).
     static void busy(avr_irq_t*, uint32_t v, void* param) {
@@ -103,8 +112,8 @@ void Lcd::fault(const std::string& what) {
     }
 }
 
-// Every E pulse (each nibble) must come after the previous instruction's execution time.
-void Lcd::on_enable_rise() {
+// Every nibble (latched as E falls) must come after the previous instruction's execution time.
+void Lcd::on_enable_fall() {
     const uint64_t now = sim_.cycles();
     if (now < powered_at_ + sim_.seconds_to_cycles(kPowerOnWait_s))
         fault("LCD written less than 15 ms after power-on");

@@ -73,6 +73,13 @@ TEST(Lcd, ReportsEachSettledScreenOnceWithItsTime) {
     EXPECT_EQ(p.changes.size(), before + 1);
 }
 
+TEST(Lcd, LatchesTheDataAsEFalls) {
+    LcdProbe p;
+    ASSERT_EQ(p.ask("late data after E"), "ok");
+    EXPECT_EQ(p.board.lcd().line(0), padded("data after E"));
+    EXPECT_TRUE(p.board.lcd().faults().empty());
+}
+
 TEST(Lcd, SeesTimingFaultsTheRealChipWouldNot) {
     LcdProbe p;
     ASSERT_TRUE(p.board.lcd().faults().empty());

@@ -2,6 +2,7 @@
 // (avr/board/board_map.hpp): D4..D7 = PC0..PC3, RS = PD4, E = PD7, R/W tied low (4-bit, write only).
 //
 // What the harness adds around the part (docs/simulation.md, "The LCD and the buttons"):
+//  - data latched as E falls, as on the chip (the part samples 1 cycle after E rises);
 //  - the real chip's power-on state (8-bit interface, increment); the part starts in 4-bit mode;
 //  - the datasheet's execution times checked (the part accepts a byte at any time): a write less than
 //    37 us after the previous one (1.52 ms after clear or home), or less than 15 ms after power-on, is
@@ -57,7 +58,7 @@ public:
 private:
     struct Part;
     void on_byte(uint8_t byte, bool data);
-    void on_enable_rise();
+    void on_enable_fall();
     void changed();
     void check_settled();
     void fault(const std::string& what);

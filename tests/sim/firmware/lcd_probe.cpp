@@ -8,6 +8,8 @@
 //   keys             the buttons now, S1..S4, 1 = pressed                                 -> keys=0100
 //   spam N TEXT      TEXT on row 0 N times, the buttons read between every two bytes      -> ok
 //   fast             "FAST" on row 0 without waiting the execution times (a timing fault) -> ok
+//   late TEXT        TEXT on row 0, each nibble put on D4..D7 after E rose (valid: the chip
+//                    latches as E falls)                                                  -> ok
 //   clear            clear display                                                        -> ok
 #include <avr/interrupt.h>
 #include <avr/io.h>
@@ -47,9 +49,14 @@ bool get(char& c) {
 }
 
 bool g_wait = true;  // false: no execution times waited ("fast")
+bool g_late = false; // true: data after E rises ("late")
 
 // One E pulse with a nibble on D4..D7: data first, then E high >= 230 ns, data latched as E falls.
 void nibble(uint8_t n) {
+    if (g_late) {
+        PORTD |= kE;
+        PORTC = uint8_t(PORTC & ~kData);  // something else first
+    }
     PORTC = uint8_t((PORTC & ~kData) | ((n << board::kLcdDataPortCShift) & kData));
     DDRC |= kData;
     PORTD |= kE;
@@ -139,6 +146,11 @@ void command(char* line) {
         g_wait = false;
         lcd_text(0, "FAST");
         g_wait = true;
+        puts_("ok");
+    } else if (!strcmp(cmd, "late")) {
+        g_late = true;
+        lcd_text(0, p);
+        g_late = false;
         puts_("ok");
     } else if (!strcmp(cmd, "clear")) {
         lcd_byte(0x01, false);
