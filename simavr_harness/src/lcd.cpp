@@ -23,6 +23,7 @@ constexpr double kPowerOnWait_s = 0.015;  // datasheet: > 15 ms after VCC reache
 constexpr uint32_t kShortExec_us = 37, kLongExec_us = 1520;  // most instructions / clear and home
 constexpr uint32_t kInitExec_us[] = {4100, 100};  // after the 1st and 2nd "function set 8-bit"
 constexpr size_t kMaxFaults = 20;
+constexpr uint16_t kScratch = 0x80;  // 16 bytes of the part's memory after DDRAM that no row shows
 
 }  // namespace
 
@@ -38,6 +39,8 @@ struct Lcd::Part {
     hd44780_t hd;
     std::array<Wire, 6> wires;  // D4..D7, RS, E
     int init_step = 0;          // "function set 8-bit" commands since power-on
+    uint16_t address = 0;       // the address the next data byte goes to
+    bool cgram = false;         // after "set CGRAM address", until a DDRAM address, clear or home
 
     static void forward(avr_irq_t*, uint32_t v, void* param) {
         auto* w = static_cast<Wire*>(param);
@@ -92,6 +95,8 @@ void Lcd::power_on() {
     // which is 4-bit and decrement)
     hd.flags = uint16_t((1u << HD44780_FLAG_D_L) | (1u << HD44780_FLAG_I_D));
     part_->init_step = 0;
+    part_->address = 0;
+    part_->cgram = false;
     powered_at_ = sim_.cycles();
     busy_until_ = 0;
     changed();
@@ -122,24 +127,48 @@ void Lcd::on_enable_fall() {
               " us before the previous instruction's execution time ends");
 }
 
+// The chip's address counter after a DDRAM access at `a` (the part's 1.6 counter runs on linearly
+// from 0x27 into memory no row shows, and stops at 0 counting down).
+uint16_t next_ddram_address(uint16_t a, bool increment, bool two_lines) {
+    if (two_lines) {
+        if (increment) return a == 0x27 ? 0x40 : a == 0x67 ? 0x00 : uint16_t(a + 1);
+        return a == 0x40 ? 0x27 : a == 0x00 ? 0x67 : uint16_t(a - 1);
+    }
+    if (increment) return a == 0x4F ? 0x00 : uint16_t(a + 1);
+    return a == 0x00 ? 0x4F : uint16_t(a - 1);
+}
+
+// Called after the part has executed a byte: its address counter put right, faults noted.
 void Lcd::on_byte(uint8_t byte, bool data) {
     ++bytes_;
     hd44780_t& hd = part_->hd;
     uint32_t exec_us = kShortExec_us;
-    if (data) {
-        if (hd.cursor >= 0x80 + 16) hd.cursor = 0x80;  // never past the part's 16 bytes of CGRAM storage
+    if (data && part_->cgram) {
+        if (hd.cursor >= kScratch + 16) hd.cursor = kScratch;
+    } else if (data) {
+        hd.cursor = next_ddram_address(part_->address, hd44780_get_flag(&hd, HD44780_FLAG_I_D),
+                                       hd44780_get_flag(&hd, HD44780_FLAG_N));
         changed();
+    } else if (byte & 0x80) {  // set DDRAM address
+        part_->cgram = false;
+    } else if (byte & 0x40) {
+        fault("CGRAM (custom characters) is not modelled: simavr 1.6's part keeps it in row 1's DDRAM");
+        part_->cgram = true;
+        hd.cursor = uint16_t(kScratch + (byte & 0x0F));  // glyph rows go where no row shows them
     } else if (byte == 0x01 || (byte & 0xFE) == 0x02) {  // clear, home
+        if (byte == 0x01) {  // the part leaves the address and the direction as they were
+            hd.cursor = 0;
+            hd44780_set_flag(&hd, HD44780_FLAG_I_D, 1);
+        }
+        part_->cgram = false;
         exec_us = kLongExec_us;
         changed();
     } else if ((byte & 0xF0) == 0x30 && part_->init_step < 2) {  // the init sequence's 8-bit function sets
         exec_us = kInitExec_us[part_->init_step++];
-    } else if ((byte & 0xC0) == 0x40) {
-        fault("CGRAM (custom characters) is not modelled: simavr 1.6's part stores it over its own state");
-        hd.cursor = uint16_t(0x80 + (hd.cursor & 0x0F));
     } else if ((byte & 0xFD) == 0x05 || (byte & 0xF8) == 0x18) {
         fault("display shift is not modelled by simavr 1.6's part (entry mode S=1 or shift S/C=1)");
     }
+    part_->address = hd.cursor;
     busy_until_ = sim_.cycles() + uint64_t(exec_us) * sim_.frequency() / 1000000;
 }
 

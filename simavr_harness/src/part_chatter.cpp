@@ -43,6 +43,7 @@ struct Filter {
 ssize_t filter_write(void* cookie, const char* buf, size_t n) {
     auto* f = static_cast<Filter*>(cookie);
     for (size_t i = 0; i < n; ++i) f->put(buf[i]);
+    std::fflush(f->out);  // fflush(stdout) must still reach the terminal or file (pssim --pty's banner)
     return ssize_t(n);
 }
 

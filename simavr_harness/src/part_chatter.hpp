@@ -7,8 +7,9 @@
 namespace pssim {
 
 // Installs, once per process, a filter as C's `stdout` (glibc: a plain variable a program may set) that
-// drops the part's lines and passes every other byte at once to the original stream, which std::cout
-// keeps writing to directly.
+// drops the part's lines and passes every other byte at once to the original stream, flushed (so
+// printf and std::cout, which keeps writing to the original stream, stay in order, and fflush(stdout)
+// still means it).
 void silence_part_chatter();
 
 }  // namespace pssim

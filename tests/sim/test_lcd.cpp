@@ -55,6 +55,48 @@ TEST(Lcd, ShowsWhatTheProbeWroteOnBothLines) {
     EXPECT_GT(p.board.lcd().bytes_written(), 60u);
 }
 
+TEST(Lcd, RowZeroContinuesInRowOneAfter40Characters) {
+    LcdProbe p;
+    const std::string forty = "0123456789abcdefghijklmnopqrstuvwxyzABCD";  // DDRAM 0x00..0x27
+    ASSERT_EQ(p.ask("lcd 0 " + forty + "XY"), "ok");
+    EXPECT_EQ(p.board.lcd().line(0), forty.substr(0, 16));
+    EXPECT_EQ(p.board.lcd().line(1), "XYys=0000       ");  // 0x28 is 0x40 on a 2-line display
+}
+
+TEST(Lcd, AddressCounterMovesAsOnTheChip) {
+    LcdProbe p;
+    ASSERT_EQ(p.ask("lcd 0 abcdef"), "ok");
+    ASSERT_EQ(p.ask("cmd 1"), "ok");  // clear: spaces, address 0, increment
+    ASSERT_EQ(p.ask("put XY"), "ok");
+    EXPECT_EQ(p.board.lcd().text(), padded("XY") + "\n" + padded(""));
+    ASSERT_EQ(p.ask("cmd 4"), "ok");       // entry mode: decrement
+    ASSERT_EQ(p.ask("cmd 133"), "ok");     // address 0x05
+    ASSERT_EQ(p.ask("put cba"), "ok");     // 0x05, 0x04, 0x03
+    EXPECT_EQ(p.board.lcd().line(0), padded("XY abc"));
+    ASSERT_EQ(p.ask("cmd 192"), "ok");     // address 0x40
+    ASSERT_EQ(p.ask("put 12"), "ok");      // '1' at 0x40, then 0x27 (end of row 0's memory)
+    ASSERT_EQ(p.ask("cmd 6"), "ok");       // increment again
+    ASSERT_EQ(p.ask("put 3"), "ok");       // at 0x26
+    ASSERT_EQ(p.ask("put 45"), "ok");      // 0x27 is followed by 0x40
+    EXPECT_EQ(p.board.lcd().line(1), padded("5"));
+    ASSERT_EQ(p.ask("cmd 2"), "ok");       // home: address 0
+    ASSERT_EQ(p.ask("put h"), "ok");
+    EXPECT_EQ(p.board.lcd().line(0), padded("hY abc"));
+    EXPECT_TRUE(p.board.lcd().faults().empty()) << p.board.lcd().faults().front();
+}
+
+TEST(Lcd, CustomCharactersAreRefusedWithoutHarmingTheText) {
+    LcdProbe p;
+    const std::string before = p.board.lcd().text();
+    ASSERT_EQ(p.ask("cmd 64"), "ok");            // CGRAM address 0
+    ASSERT_EQ(p.ask("put ABCDEFGHIJKLMNOPQRSTUVWXYZ"), "ok");  // > 16 bytes of glyph rows
+    EXPECT_EQ(p.board.lcd().text(), before);
+    ASSERT_EQ(p.board.lcd().faults().size(), 1u);
+    EXPECT_NE(p.board.lcd().faults()[0].find("CGRAM"), std::string::npos);
+    ASSERT_EQ(p.ask("lcd 1 row one"), "ok");     // back in DDRAM
+    EXPECT_EQ(p.board.lcd().line(1), padded("row one00"));
+}
+
 TEST(Lcd, ReportsEachSettledScreenOnceWithItsTime) {
     LcdProbe p;
     ASSERT_FALSE(p.changes.empty());

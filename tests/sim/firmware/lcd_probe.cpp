@@ -11,6 +11,8 @@
 //   late TEXT        TEXT on row 0, each nibble put on D4..D7 after E rose (valid: the chip
 //                    latches as E falls)                                                  -> ok
 //   clear            clear display                                                        -> ok
+//   cmd N            the instruction byte N (decimal)                                     -> ok
+//   put TEXT         TEXT at the current address                                          -> ok
 #include <avr/interrupt.h>
 #include <avr/io.h>
 #include <avr/sleep.h>
@@ -152,6 +154,12 @@ void command(char* line) {
         lcd_text(0, p);
         g_late = false;
         puts_("ok");
+    } else if (!strcmp(cmd, "cmd")) {
+        lcd_byte(uint8_t(atoi(word(p))), false);
+        puts_("ok");
+    } else if (!strcmp(cmd, "put")) {
+        while (*p) lcd_byte(uint8_t(*p++), true);
+        puts_("ok");
     } else if (!strcmp(cmd, "clear")) {
         lcd_byte(0x01, false);
         puts_("ok");
@@ -179,9 +187,9 @@ int main() {
     UBRR0H = 0;
     UBRR0L = 25;
     UCSR0B = (1 << RXEN0) | (1 << TXEN0) | (1 << RXCIE0);
-    TCCR0A = 1 << WGM01;  // CTC, /64, 125 counts: 1 ms
-    OCR0A = 124;
+    TCCR0A = 1 << WGM01;  // CTC, /64, 125 counts: 1 ms (the mode before OCR0A: simavr warns otherwise)
     TCCR0B = (1 << CS01) | (1 << CS00);
+    OCR0A = 124;
     TIMSK0 = 1 << OCIE0A;
     sei();
     char boot_keys[10];
