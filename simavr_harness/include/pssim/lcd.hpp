@@ -1,14 +1,15 @@
 // The MiniMEXLE's 2 x 16 character LCD: simavr 1.6's hd44780 part (libsimavrparts) wired as on the board
 // (avr/board/board_map.hpp): D4..D7 = PC0..PC3, RS = PD4, E = PD7, R/W tied low (4-bit, write only).
 //
-// What the harness adds around the part (docs/simulation.md, "The LCD and the buttons"):
+// What the harness adds around the part (docs/simulation.md, "The LCD and the buttons", has the table):
 //  - data latched as E falls, as on the chip (the part samples 1 cycle after E rises);
-//  - the real chip's power-on state (8-bit interface, increment); the part starts in 4-bit mode;
-//  - the datasheet's execution times checked (the part accepts a byte at any time): a write less than
-//    37 us after the previous one (1.52 ms after clear or home), or less than 15 ms after power-on, is
-//    a fault; so are CGRAM (custom characters: the part overflows its memory) and display shift
-//    (the part ignores it);
-//  - its printf chatter on stdout silenced (part_chatter.hpp).
+//  - the chip's power-on state (8-bit interface, increment); the part starts in 4-bit mode, decrement;
+//  - the chip's address counter: clear to address 0, 0x27 -> 0x40 -> ... (the part runs on linearly);
+//  - the datasheet's execution times checked (the part accepts a byte at any time): a nibble less than
+//    37 us after the previous instruction (1.52 ms after clear or home, 4.1 ms / 100 us in the init
+//    sequence), or less than 15 ms after power-on, is a fault; so are CGRAM (custom characters: the
+//    part keeps them in row 1's memory; they are kept out of it) and display shift (not modelled);
+//  - its printf chatter on stdout silenced (src/part_chatter.hpp).
 // The LCD is powered with the board: Board::power_cycle() resets it too, a watchdog or external reset
 // of the AVR does not.
 #pragma once
