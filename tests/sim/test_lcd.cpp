@@ -145,6 +145,7 @@ TEST(Buttons, PressedReadsLowReleasedReadsHigh) {
     LcdProbe p;
     EXPECT_EQ(p.ask("keys"), "keys=0000");
     p.board.set_button(1, true);  // S2
+    EXPECT_TRUE(p.board.button(1));
     EXPECT_EQ(p.ask("keys"), "keys=0100");
     p.board.set_button(3, true);  // S4
     EXPECT_EQ(p.ask("keys"), "keys=0101");
@@ -206,13 +207,15 @@ TEST(Buttons, PressedButtonsDoNotDisturbTheLcdWrites) {
 
 TEST(Buttons, ScenarioPressAndHoldLinesDriveThem) {
     LcdProbe p;
-    const Scenario sc = parse_scenario_text("0.30 press S2\n0.50 hold S4 0.3\n0.60 press S1 0.05\n1.2 end\n", "s.txt");
+    const Scenario sc = parse_scenario_text(
+        "0.30 press S2\n0.50 hold S4 0.3\n0.60 press S1 0.05\n0.9 button 2 press\n1.0 button 2 release\n1.2 end\n", "s.txt");
     std::vector<std::pair<double, std::string>> seen;
     p.board.lcd().on_change([&seen](double t, const std::string&, const std::string& l1) { seen.push_back({t, l1}); });
     run_scenario(p.board, sc, 0);
     std::vector<std::string> screens;
     for (const auto& s : seen) screens.push_back(s.second.substr(0, 9));
-    const std::vector<std::string> expected{"keys=0100", "keys=0000", "keys=0001", "keys=1001", "keys=0001", "keys=0000"};
+    const std::vector<std::string> expected{"keys=0100", "keys=0000", "keys=0001", "keys=1001",
+                                            "keys=0001", "keys=0000", "keys=0010", "keys=0000"};
     EXPECT_EQ(screens, expected);
     ASSERT_EQ(seen.size(), expected.size());
     EXPECT_NEAR(seen[0].first, 0.30, 0.012);  // the probe scans every 10 ms
