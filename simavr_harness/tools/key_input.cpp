@@ -3,11 +3,17 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <csignal>
+
 namespace pssim_cli {
 
+namespace {
+// A background process that reads its terminal is stopped (SIGTTIN): `pssim --pty ... &` reads no keys.
+bool background_on_tty() { return isatty(STDIN_FILENO) && tcgetpgrp(STDIN_FILENO) != getpgrp(); }
+}  // namespace
+
 KeyInput::KeyInput(pssim::Board& board) : board_(board) {
-    // only the foreground process may change the terminal (a background one would be stopped)
-    if (isatty(STDIN_FILENO) && tcgetpgrp(STDIN_FILENO) == getpgrp() && tcgetattr(STDIN_FILENO, &saved_) == 0) {
+    if (isatty(STDIN_FILENO) && !background_on_tty() && tcgetattr(STDIN_FILENO, &saved_) == 0) {
         termios raw = saved_;
         raw.c_lflag &= tcflag_t(~(ICANON | ECHO));
         raw.c_cc[VMIN] = 0;
@@ -17,12 +23,15 @@ KeyInput::KeyInput(pssim::Board& board) : board_(board) {
 }
 
 KeyInput::~KeyInput() {
-    if (raw_) tcsetattr(STDIN_FILENO, TCSANOW, &saved_);
+    if (!raw_) return;
+    auto* old = std::signal(SIGTTOU, SIG_IGN);  // restored even if pssim was moved to the background
+    tcsetattr(STDIN_FILENO, TCSANOW, &saved_);
+    std::signal(SIGTTOU, old);
 }
 
 void KeyInput::poll() {
     const double now = board_.sim().time();
-    while (open_) {
+    while (open_ && !background_on_tty()) {
         pollfd p{STDIN_FILENO, POLLIN, 0};
         if (::poll(&p, 1, 0) <= 0 || !(p.revents & (POLLIN | POLLHUP))) break;
         char buf[64];

@@ -1,7 +1,7 @@
 // pssim --pty: keys typed on the terminal running pssim press the board's buttons, '1'..'4' = S1..S4,
 // 0.15 simulated s per key (a tap). On a terminal (the foreground one) input is switched to
-// non-canonical, no-echo mode (Ctrl-C still stops pssim) and restored by the destructor; any other
-// stdin (a pipe) is read as it comes.
+// non-canonical, no-echo mode (Ctrl-C still stops pssim) and restored by the destructor; a pssim in the
+// background does not read its terminal; any other stdin (a pipe) is read as it comes.
 #pragma once
 #include <termios.h>
 

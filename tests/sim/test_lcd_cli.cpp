@@ -134,3 +134,18 @@ TEST(LcdCli, KeysOnThePtyRunPressTheButtons) {
     EXPECT_NEAR(up - down, 0.15, 0.025);  // a tap is 0.15 simulated s; each edge is seen at the probe's next 10 ms scan
     std::remove(trace.c_str());
 }
+
+TEST(LcdCli, KeysOnATerminalNeedNoEnterAndItsModeIsRestored) {
+    const std::string trace = tmp("tty.txt"), link = tmp("tty-pty");
+    // script(1) runs pssim on a terminal of its own (the keys typed into it come from the pipe): a '3'
+    // without Enter presses S3, and after pssim the terminal is canonical with echo again
+    const std::string inner = std::string(PSSIM_BIN) + " --firmware " + LCD_PROBE_ELF + " --pty " + link +
+                              " --speed 1 --duration 0.8 --lcd-trace " + trace + " >/dev/null; stty -a";
+    const auto r = testsupport::run_command("(sleep 0.3; printf 3; sleep 1.5) | timeout 30 script -qec '" + inner + "' /dev/null");
+    ASSERT_EQ(r.status, 0) << r.out;
+    EXPECT_NE(r.out.find(" icanon"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(" echo "), std::string::npos) << r.out;
+    const std::string t = slurp(trace);
+    EXPECT_NE(t.find("|keys=0010       |"), std::string::npos) << t;
+    std::remove(trace.c_str());
+}
