@@ -30,7 +30,7 @@ static_assert((uint64_t(kHeadroom) << 8) < uint64_t(kTermCap), "cap below headro
 // 2^30. Restoring long division, bit by bit, of a 2^(shift + 1) (one quotient bit more for the
 // rounding): slower than libgcc's division (a few thousand cycles), but a design runs only when a
 // parameter changes, and no 32-bit division is linked. No multiply inside: few registers to save (bytes).
-int32_t term(uint32_t a, uint32_t d, uint8_t shift) {
+__attribute__((noinline)) int32_t term(uint32_t a, uint32_t d, uint8_t shift) {
     if (!d) return 0;
     // x holds the dividend's bits not yet shifted into r, and below them the quotient's bits: one
     // register set for both (bytes). After 32 steps x is the quotient a / d < 3 10^9 / 1000 < 2^22; in the
@@ -86,13 +86,20 @@ int32_t term(uint32_t a, uint32_t d, uint8_t shift) {
     return int32_t((x + 1) >> 1);
 }
 
-// k x for a 16-bit k. On the AVR k is made opaque: LTO sees the parameters as truncated 32-bit values
-// and would multiply 32 x 32 bits (__mulsi3, +30 bytes) instead of 16 x 32 (__muluhisi3).
+// k x for a 16-bit k. On the AVR libgcc's 16 x 32-bit multiply is called directly: given the product in
+// C, LTO sees the parameters as truncated 32-bit values and, depending on what is inlined around it,
+// multiplies 32 x 32 bits (__mulsi3, +30 bytes). __muluhisi3 keeps its inputs and clobbers r0 only
+// (r1 is cleared on return), so the asm needs no other clobber.
 uint32_t times16(uint16_t k, uint32_t x) {
-#if defined(__AVR__)
-    asm("" : "+r"(k));
-#endif
+#if defined(__AVR__) && defined(__AVR_HAVE_MUL__)
+    register uint16_t a asm("r26") = k;
+    register uint32_t b asm("r18") = x;
+    register uint32_t r asm("r22");
+    asm("%~call __muluhisi3" : "=r"(r) : "r"(a), "r"(b) : "r0");
+    return r;
+#else
     return uint32_t(k) * x;
+#endif
 }
 
 bool is_recursive(Algorithm a) { return a >= Algorithm::bilinear_pi; }
