@@ -1,5 +1,7 @@
 #include "psapp/param_table.hpp"
 
+#include <stddef.h>
+
 #include "pscontrol/flash_data.hpp"
 
 namespace pscontrol {
@@ -94,7 +96,42 @@ bool param_is_enum(ParamId id) { return first_choice(id) != 0; }
 int32_t param_min(ParamId id) { return psc_flash_byte(&row(id).min); }
 int32_t param_max(ParamId id) { return int32_t(psc_flash_dword(&row(id).max)); }
 int32_t param_def(ParamId id) { return psc_flash_word(&row(id).def); }
-bool param_in_range(ParamId id, int32_t v) { return v >= param_min(id) && v <= param_max(id); }
+// One out-of-line copy for the record check, the boot scan and `set` (bytes).
+__attribute__((noinline)) bool param_in_range(ParamId id, int32_t v) {
+#if defined(__AVR__)
+    // In assembler: min <= v as a 32-bit compare with the byte min, then max >= v with each byte of max
+    // read just before its compare (LPM leaves the flags alone). 44 B; the compiler's takes 72 B.
+    static_assert(offsetof(Row, min) == 1 && offsetof(Row, max) == 4 && sizeof(Row) == 8, "the offsets below");
+    bool ok = false;
+    const uint8_t* r = &kRows[0].min;
+    uint8_t t;
+    asm("add  %A[p], %[off]\n\t"  // the row's min
+        "adc  %B[p], __zero_reg__\n\t"
+        "lpm  %[t], Z\n\t"
+        "cp   %A[v], %[t]\n\t"
+        "cpc  %B[v], __zero_reg__\n\t"
+        "cpc  %C[v], __zero_reg__\n\t"
+        "cpc  %D[v], __zero_reg__\n\t"
+        "brlt 1f\n\t"
+        "adiw %[p], 3\n\t"  // max
+        "lpm  %[t], Z+\n\t"
+        "cp   %[t], %A[v]\n\t"
+        "lpm  %[t], Z+\n\t"
+        "cpc  %[t], %B[v]\n\t"
+        "lpm  %[t], Z+\n\t"
+        "cpc  %[t], %C[v]\n\t"
+        "lpm  %[t], Z\n\t"
+        "cpc  %[t], %D[v]\n\t"
+        "brlt 1f\n\t"
+        "inc  %[ok]\n"
+        "1:"
+        : [ok] "+r"(ok), [p] "+z"(r), [t] "=&r"(t)
+        : [off] "r"(uint8_t(uint8_t(id) * sizeof(Row))), [v] "r"(v));
+    return ok;
+#else
+    return v >= param_min(id) && v <= param_max(id);
+#endif
+}
 
 bool find_param(const char* name, ParamId& id) {
     const uint8_t i = find_word(name, kWords, kParamCount);
