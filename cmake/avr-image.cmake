@@ -1,3 +1,14 @@
+# Code-size flags for every AVR target, measured on the ATmega88 application (6924 -> 6868 B, avr-size
+# text; the bootloader unchanged, controller updates +1 cycle): each one switches off a GCC pass whose
+# result is larger on the AVR at -Os (loop-invariant motion, value-range propagation, scalar replacement
+# of aggregates, full redundancy elimination), -fira-region=all lets the register allocator work over
+# the whole function, -mstrict-X keeps X for pointers with no offset. Set here, not in the toolchain
+# file: a build tree caches the toolchain file's flags at its first configure and never sees new ones.
+# Tried and no smaller (or larger): -fno-tree-loop-optimize, -fno-inline-small-functions, -fno-ivopts,
+# -fno-gcse, -fno-ipa-cp, -fno-split-wide-types, -fno-reorder-blocks, -mrelax/--relax, max-inline params.
+add_compile_options(-fno-move-loop-invariants -fno-tree-vrp -fno-ipa-sra -fno-tree-loop-im -fno-tree-fre
+                    -fira-region=all -mstrict-X)
+
 # psc_avr_image(<target>): turn an AVR executable into build/fw/<name>.elf/.hex/.map plus an avr-size
 # report, and fail the build if the image links any soft-float routine (integer arithmetic only). Call it
 # after psc_app_limits() for an application (its descriptor is stamped here), and after setting the
