@@ -22,10 +22,9 @@ __attribute__((noinline)) constexpr uint16_t muldiv(uint16_t a, uint16_t b, uint
     return q;
 }
 
-// counts -> millivolts, (c * 5000 + 512) / 1024 for 0..4364 counts: 16-bit arithmetic.
+// counts -> millivolts, (c * 5000 + 512) / 1024 for 0..4364 counts, by muldiv with the common factor 8
+// taken out (its own arithmetic took 32 B more; ~250 cycles, a few a data line).
 // (uint16_t: the int16_t counts of a Sample without a sign extension to 32 bits at each call)
-__attribute__((noinline)) inline uint16_t counts_to_mv(uint16_t c) {  // one copy, not one per use
-    return uint16_t(5u * c - (uint16_t(15u * c + 63u) >> 7));  // 5000 / 1024 = 5 - 15 / 128
-}
+__attribute__((noinline)) constexpr uint16_t counts_to_mv(uint16_t c) { return muldiv(c, 625, 64, 128); }
 // millivolts 0..5000 -> counts, (mv * 1024 + 2500) / 5000 with the common factor 4 taken out
 __attribute__((noinline)) constexpr int16_t mv_to_counts(uint16_t mv) { return int16_t(muldiv(mv, 256, 625, 1250)); }
