@@ -37,42 +37,64 @@ __attribute__((noinline)) int32_t term(uint32_t a, uint32_t d, uint8_t shift) {
     // last shift + 1 steps it doubles (plus a bit) and zeros enter r from its top while it stays below
     // 2^30 = 2 kTermCap. Once it reaches that (the quotient only grows) the result is the cap. x gets
     // one quotient bit more than asked for; round half up is then (x + 1) / 2.
-    uint32_t x = a, r = 0;
-    uint8_t i = uint8_t(33 + shift);
-    const uint8_t last = uint8_t(shift + 1);
 #if defined(__AVR__)
-    // The loop below in assembly: the compiler's version takes more registers and bytes. It leaves
-    // i != 0 if the cap was reached.
-    asm("1:  lsl  %A[x]\n\t"
+    // The loop below in assembly: the compiler's version takes more registers and bytes. The remainder
+    // r is __tmp_reg__ and three bytes, so that everything fits the call-used registers (no pushes);
+    // j = i - 1 counts 32 + shift .. 0. The result, the cap or (x + 1) / 2, is formed here too.
+    // Registers pinned: where a and d come, and the other call-used ones (the allocator's own choice
+    // spilled x to the stack).
+    register uint32_t x asm("r22") = a;
+    register uint32_t dv asm("r18") = d;
+    register uint8_t rb asm("r26") = 0;
+    register uint8_t rc asm("r27") = 0;
+    register uint8_t rd asm("r30") = 0;
+    register uint8_t j asm("r31") = uint8_t(32 + shift);
+    asm("clr  __tmp_reg__\n"
+        "1:  lsl  %A[x]\n\t"
         "rol  %B[x]\n\t"
         "rol  %C[x]\n\t"
         "rol  %D[x]\n\t"
-        "rol  %A[r]\n\t"
-        "rol  %B[r]\n\t"
-        "rol  %C[r]\n\t"
-        "rol  %D[r]\n\t"
-        "cp   %A[r], %A[d]\n\t"
-        "cpc  %B[r], %B[d]\n\t"
-        "cpc  %C[r], %C[d]\n\t"
-        "cpc  %D[r], %D[d]\n\t"
+        "rol  __tmp_reg__\n\t"
+        "rol  %[rb]\n\t"
+        "rol  %[rc]\n\t"
+        "rol  %[rd]\n\t"
+        "cp   __tmp_reg__, %A[d]\n\t"
+        "cpc  %[rb], %B[d]\n\t"
+        "cpc  %[rc], %C[d]\n\t"
+        "cpc  %[rd], %D[d]\n\t"
         "brlo 2f\n\t"
-        "sub  %A[r], %A[d]\n\t"
-        "sbc  %B[r], %B[d]\n\t"
-        "sbc  %C[r], %C[d]\n\t"
-        "sbc  %D[r], %D[d]\n\t"
+        "sub  __tmp_reg__, %A[d]\n\t"
+        "sbc  %[rb], %B[d]\n\t"
+        "sbc  %[rc], %C[d]\n\t"
+        "sbc  %[rd], %D[d]\n\t"
         "inc  %A[x]\n"  // bit 0 is clear after the shift: x |= 1
-        "2:  cp   %[last], %[i]\n\t"
+        "2:  cp   %[shift], %[j]\n\t"
         "brlo 3f\n\t"
         "sbrc %D[x], 6\n\t"  // x >= 2 kTermCap in the last shift + 1 steps: the cap
         "rjmp 4f\n"
-        "3:  dec  %[i]\n\t"
-        "brne 1b\n"
-        "4:"
-        : [x] "+r"(x), [r] "+r"(r), [i] "+r"(i)
-        : [d] "r"(d), [last] "r"(last));
-    if (i) return int32_t(kTermCap);
+        "3:  subi %[j], 1\n\t"
+        "brcc 1b\n\t"
+        "subi %A[x], 0xFF\n\t"  // x + 1
+        "sbci %B[x], 0xFF\n\t"
+        "sbci %C[x], 0xFF\n\t"
+        "sbci %D[x], 0xFF\n\t"
+        "rjmp 5f\n"
+        "4:  ldi  %A[x], 0\n\t"  // 2 kTermCap
+        "ldi  %B[x], 0\n\t"
+        "ldi  %C[x], 0\n\t"
+        "ldi  %D[x], 0x40\n"
+        "5:  lsr  %D[x]\n\t"
+        "ror  %C[x]\n\t"
+        "ror  %B[x]\n\t"
+        "ror  %A[x]"
+        : [x] "+d"(x), [rb] "+r"(rb), [rc] "+r"(rc), [rd] "+r"(rd), [j] "+d"(j)
+        : [d] "r"(dv), [shift] "r"(shift));
+    static_assert(kTermCap == uint32_t(1) << 29, "the cap above");
+    return int32_t(x);
 #else
-    for (; i; --i) {
+    uint32_t x = a, r = 0;
+    const uint8_t last = uint8_t(shift + 1);
+    for (uint8_t i = uint8_t(33 + shift); i; --i) {
         r <<= 1;  // r < d < 2^30: no overflow
         if (int32_t(x) < 0) r |= 1;
         x <<= 1;
