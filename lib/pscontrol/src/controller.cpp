@@ -41,7 +41,7 @@ __attribute__((noinline, noclone)) void Controller::set_mode(Mode m) {
     mode_ = m;
 }
 
-void Controller::set_manual_output(int16_t m) { manual_ = clamp16(m, lo_, hi()); }
+__attribute__((noinline)) void Controller::set_manual_output(int16_t m) { manual_ = clamp16(m, lo_, hi()); }
 
 // The tracking sample of update() with zero error sets exactly this state (output manual_, both past
 // outputs equal to it, no error history, no saturation): reset() runs it in manual mode instead of
