@@ -53,7 +53,7 @@ void Controller::reset(int16_t u0) {
     synced_ = false;
     update(0, 0);
     mode_ = m;
-    synced_ = bool(m);  // automatic (1): no transfer sample; manual mode keeps tracking
+    synced_ = bool(uint8_t(m) & 1);  // automatic (1): no transfer sample; manual mode keeps tracking
 }
 
 // The kernel (coefficients.hpp): u(n) = a1 u(n-1) + a2 u(n-2) + b0 e(n) + b1 e(n-1) + b2 e(n-2), with
@@ -68,7 +68,9 @@ __attribute__((noinline, noclone)) int16_t Controller::update(int16_t w, int16_t
         // Tracking: the state as if the output had been v for a while with error e, so the law's next
         // step has no proportional kick (bumpless transfer).
         if (mode_ == Mode::manual) v = to_q16(manual_);
-        synced_ = bool(mode_);  // automatic (1): runs from the next sample; manual mode tracks every sample
+        // automatic (1): runs from the next sample; manual mode tracks every sample. The mode byte as it is
+        // (0 or 1: no compare)
+        synced_ = bool(uint8_t(mode_) & 1);
         u_[1] = v;
         e_[1] = e;
     } else {
