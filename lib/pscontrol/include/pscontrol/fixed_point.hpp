@@ -18,8 +18,18 @@ constexpr int16_t kSignalMax = 1024;                    // counts; 1024 counts =
 constexpr int32_t kSignalMaxQ16 = int32_t(kSignalMax) * kQ16One;
 constexpr int32_t kInt32Max = 2147483647;
 
-// Through uint16_t: the count becomes the upper half as is (no sign extension code on the AVR).
-inline int32_t to_q16(int16_t counts) { return int32_t(uint32_t(uint16_t(counts)) << kFracBits); }
+// Through uint16_t: the count becomes the upper half as is (no sign extension code on the AVR). On the
+// AVR a MOVW and two CLR (avr-gcc 5.4 makes six instructions of the shift); a constant still folds.
+inline int32_t to_q16(int16_t counts) {
+#if defined(__AVR__)
+    if (!__builtin_constant_p(counts)) {
+        int32_t q;
+        asm("movw %C0, %A1\n\tclr %A0\n\tclr %B0" : "=&r"(q) : "r"(counts));
+        return q;
+    }
+#endif
+    return int32_t(uint32_t(uint16_t(counts)) << kFracBits);
+}
 
 // Round a Q16 value to the nearest count (ties up). Arithmetic right shift of a negative int32 is what
 // both avr-gcc and g++ do (implementation-defined in C++14, documented by GCC).
