@@ -27,7 +27,6 @@ constexpr double kPlantR = 10e3;
 constexpr double kPlantC = 50e-6;
 constexpr double kLoadR = 20e3;
 
-
 // The operator panel (docs/panel.md): an HD44780-compatible 2 x 16 character LCD in 4-bit mode, write
 // only (R/W tied low: the datasheet's delays, never the busy flag), and the buttons S1..S4, which share
 // the LCD's data lines. A pressed button pulls its line low; the lines are read with E low, PC0..PC3 as
