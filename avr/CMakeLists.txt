@@ -29,6 +29,21 @@ set(PSCONTROL_SOURCES
   app/control.cpp app/ee_writer.cpp app/event_log.cpp app/main.cpp app/sampler.cpp app/shell.cpp
   app/store.cpp app/text.cpp
   drivers/adc.cpp drivers/bootloader.cpp drivers/pwm.cpp drivers/reset_cause.cpp drivers/tick.cpp drivers/uart.cpp)
+# The operator panel (issue 14, docs/panel.md): the LCD and the buttons. In the larger parts' images; not
+# yet in the ATmega88's, which it does not fit (the size probe below always includes it: its bytes are
+# known; docs/firmware.md).
+if(AVR_MCU STREQUAL "atmega88")
+  set(_panel_default OFF)
+else()
+  set(_panel_default ON)
+endif()
+option(PSC_PANEL "Build the operator panel (LCD, buttons) into the application" ${_panel_default})
+set(PANEL_SOURCES app/panel.cpp drivers/buttons.cpp drivers/lcd.cpp)
+set(PSCONTROL_PANEL_SOURCES ${PSCONTROL_SOURCES} ${PANEL_SOURCES})
+if(PSC_PANEL)
+  set(PSCONTROL_SOURCES ${PSCONTROL_PANEL_SOURCES})
+  add_compile_definitions(PSC_PANEL=1)
+endif()
 
 # The application knows where the bootloader is (boot_layout.hpp), and the linker refuses an image that
 # would reach the validity record's page below the boot section.
@@ -75,9 +90,10 @@ if(AVR_MCU STREQUAL "atmega88")
   # The size probe: the application linked with enlarged memory regions, so that its bytes per module
   # (build/fw/pscontrol-sizeprobe.modules.txt) are known also when the product image no longer fits and
   # the linker refuses it. Not an image.
-  add_library(pscontrol_app OBJECT ${PSCONTROL_SOURCES})
+  # (with the panel, whether the image has it or not)
+  add_library(pscontrol_app OBJECT ${PSCONTROL_PANEL_SOURCES})
   target_link_libraries(pscontrol_app PRIVATE psapp)
-  target_compile_definitions(pscontrol_app PRIVATE PSC_BOOT_BYTES=${PSC_BOOT_BYTES})
+  target_compile_definitions(pscontrol_app PRIVATE PSC_BOOT_BYTES=${PSC_BOOT_BYTES} PSC_PANEL=1)
   target_include_directories(pscontrol_app PRIVATE ${PSC_ROOT}/bootloader)
   add_custom_target(pscontrol_size_probe ALL
     COMMAND ${CMAKE_CXX_COMPILER} -mmcu=${AVR_MCU} -Os -gdwarf-2 -flto -mcall-prologues -Wl,--gc-sections

@@ -53,6 +53,8 @@ void events_init() {
     l.oldest = uint8_t(next);
 }
 
+uint8_t g_event_source;
+
 void event(EventKind kind, uint8_t arg) {
     EventLog& l = log_by_pointer();
     if (queued_count(l) == kQueue) {
@@ -60,7 +62,7 @@ void event(EventKind kind, uint8_t arg) {
         return;
     }
     l.next.kind = kind;
-    l.next.arg = arg;
+    l.next.arg = uint8_t(arg | g_event_source);
     encode_event(l.next, queued(l, ring_offset(l.next.seq)));
     ++l.next.seq;
 }

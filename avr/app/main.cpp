@@ -15,6 +15,9 @@
 #include "../drivers/watchdog.hpp"
 #include "control.hpp"
 #include "event_log.hpp"
+#if PSC_PANEL
+#include "panel.hpp"
+#endif
 #include "shell.hpp"
 #include "store.hpp"
 #include "text.hpp"
@@ -54,6 +57,9 @@ __attribute__((OS_main)) int main() {
     log_reset_cause();
     control_init(boot_params());
     shell_init();  // queues "ok pscontrol ... ready"
+#if PSC_PANEL
+    panel_init();
+#endif
     watchdog_set(watchdog_reset_after(WDTO_250MS));  // a hung main loop resets the chip
     sei();
     for (;;) {
@@ -61,6 +67,9 @@ __attribute__((OS_main)) int main() {
         control_service();
         shell_service();  // after control: a new step's data line goes out in the same pass
         events_service();
+#if PSC_PANEL
+        panel_service();  // last: a step of the LCD and buttons (<= one number printed) per pass
+#endif
         // Idle until the next interrupt (tick, ADC, UART); the tick wakes us at least every millisecond.
         // Nothing is tested before: work that an interrupt brings while the pass runs waits <= 1 ms.
         sleep_cpu();

@@ -9,6 +9,7 @@
 #include "../drivers/uart.hpp"
 #include "control.hpp"
 #include "event_log.hpp"
+#include "panel.hpp"
 #include "psapp/protocol_codes.hpp"
 #include "sampler.hpp"
 #include "store.hpp"
@@ -43,6 +44,9 @@ struct Shell {
     uint16_t log_every;    // `log every N` (0: off)
     uint16_t log_left;     // steps to the next data line, counted down (0: off: one test for both)
     uint16_t log_dropped;  // data lines not sent
+#if PSC_PANEL
+    uint8_t save_source;   // kEventFromPanel: the running save is the panel's (answered on the LCD)
+#endif
     Sample last;       // the latest control step (status, data lines)
     Sample status;     // the step `status` shows, taken at its first piece
 } g_shell;
@@ -66,8 +70,7 @@ void ident() {
 }
 
 void err(Err code) {
-    line_P(PSTR("err "));
-    line_u16(uint8_t(code));
+    line_err(uint8_t(code));
     line_end();
 }
 
@@ -76,9 +79,7 @@ void put_param(ParamId id) {
     line_c(' ');
     line_P(param_name(id));
     line_c('=');
-    const int32_t v = control_params().get(id);
-    if (const char* choice = choice_word(id, v)) line_P(choice);
-    else line_fixed(uint32_t(v), kDecimals);  // every range starts at 0 or above
+    put_param_value(id);
 }
 
 // The words of a line, spaces made NULs: w[0] the command, w[1], w[2] its arguments, w[3] one too many.
@@ -363,6 +364,22 @@ __attribute__((noinline)) void receive(Shell& sh) {
 
 }  // namespace
 
+void put_param_value(ParamId id) {
+    const int32_t v = control_params().get(id);
+    if (const char* choice = choice_word(id, v)) line_P(choice);
+    else line_fixed(uint32_t(v), kDecimals);  // every range starts at 0 or above
+}
+
+const Sample& shell_sample() { return g_shell.last; }
+
+#if PSC_PANEL
+bool shell_save_for_panel() {
+    if (!store_save_begin(control_params())) return false;
+    g_shell.save_source = kEventFromPanel;
+    return true;
+}
+#endif
+
 void shell_init() {
     ident();
     line_P(PSTR(" ready"));
@@ -383,13 +400,23 @@ __attribute__((noinline)) void shell_service() {
     if (sh.job) {
         job_step(sh);
     } else if (uart_tx_free() >= kLineMax + 2) {
-        // a save is carried on only while its reply would fit, and answered as it ends
+        // a save is carried on only while its reply would fit, and answered as it ends (the panel's too:
+        // it waits no longer than the shell's)
         bool written;
         uint8_t slot;
         uint16_t seq;
         if (store_service(written, slot, seq)) {
+#if PSC_PANEL
+            const uint8_t panel = sh.save_source;
+            sh.save_source = 0;
+#else
+            constexpr uint8_t panel = 0;
+#endif
+            if (written) event(EventKind::saved, uint8_t(slot | panel));
+#if PSC_PANEL
+            if (panel) return panel_saved(written ? 0 : uint8_t(Err::save_failed));  // on the LCD, not the UART
+#endif
             if (!written) return err(Err::save_failed);
-            event(EventKind::saved, slot);
             slot_reply(PSTR(" saved slot="), slot, seq);
         } else if (sh.line_ready) {
             if (sh.line_err) err(Err(sh.line_err));

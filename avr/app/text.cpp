@@ -1,10 +1,25 @@
 #include "text.hpp"
 
+#include <avr/pgmspace.h>
+
 #include "../drivers/uart.hpp"
 #include "pscontrol/flash_data.hpp"
 #include "psapp/param_table.hpp"
 
+#if PSC_PANEL
+char* g_text_to;
+
+void line_c(char c) {
+    if (char* to = g_text_to) {
+        *to = c;
+        g_text_to = to + 1;
+    } else {
+        uart_put(c);
+    }
+}
+#else
 void line_c(char c) { uart_put(c); }
+#endif
 
 const char* line_P(const char* s) {
     for (char c; (c = char(psc_flash_byte(s++))) != 0;) line_c(c);
@@ -33,6 +48,11 @@ void line_i(int16_t v) {
         u = uint16_t(-u);
     }
     line_u16(u);
+}
+
+void line_err(uint8_t code) {
+    line_P(PSTR("err "));
+    line_u16(code);
 }
 
 void line_end() {

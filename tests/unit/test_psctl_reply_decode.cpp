@@ -42,6 +42,16 @@ TEST(PsctlReplyDecode, EventsByName) {
     EXPECT_EQ(event_text("ev x"), "ev x");
 }
 
+// Bit 7 of the arg: the operator panel made the change (param, mode-auto/-manual, saved only).
+TEST(PsctlReplyDecode, EventsFromThePanel) {
+    EXPECT_EQ(event_text("ev 8 11 7 130"), "ev seq=8 n=11 param kr source=panel");
+    EXPECT_EQ(event_text("ev 9 12 5 128"), "ev seq=9 n=12 mode-auto source=panel");
+    EXPECT_EQ(event_text("ev 9 12 6 128"), "ev seq=9 n=12 mode-manual source=panel");
+    EXPECT_EQ(event_text("ev 10 13 8 129"), "ev seq=10 n=13 saved slot=1 source=panel");
+    EXPECT_EQ(event_text("ev 11 14 12 131"), "ev seq=11 n=14 eeprom-corrupt bits=131");  // not a panel kind
+    EXPECT_EQ(event_text("ev 12 15 7 9"), "ev seq=12 n=15 param wsrc");
+}
+
 TEST(PsctlReplyDecode, StatusResetCauseByName) {
     EXPECT_EQ(status_text("mode=auto w=0 y=0 m=0 sat=0 n=10 drop=0,0,0,0,0 reset=1"),
               "mode=auto w=0 y=0 m=0 sat=0 n=10 drop=0,0,0,0,0 reset=power-on");

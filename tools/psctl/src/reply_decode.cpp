@@ -49,12 +49,19 @@ std::string event_text(const std::string& ev_line) {
     const char* name = v[2] < unsigned(pscontrol::EventKind::count) ? pscontrol::event_name(kind) : nullptr;
     std::string out = "ev seq=" + f[0] + " n=" + f[1] + " " + (name ? name : "kind-" + f[2]);
     const char* arg = name ? pscontrol::event_arg_name(kind) : nullptr;
+    // bit 7: made on the operator panel (printed last, after the argument without it)
+    const bool panel = name && pscontrol::event_has_source(kind) && (v[3] & pscontrol::kEventFromPanel);
+    if (panel) {
+        v[3] &= ~static_cast<unsigned long>(pscontrol::kEventFromPanel);
+        f[3] = std::to_string(v[3]);
+    }
     if (arg && std::string(arg) == "param")
         out += " " + std::string(v[3] < pscontrol::kParamCount ? pscontrol::param_info(pscontrol::ParamId(v[3])).name : "?");
     else if (arg)
         out += " " + std::string(arg) + "=" + f[3];
     else if (v[3])
         out += " arg=" + f[3];
+    if (panel) out += " source=panel";
     return out;
 }
 

@@ -38,6 +38,10 @@ static_assert(uint8_t(Err::bad_number) == uint8_t(ParseResult::bad_number) &&
               "parse results are sent as they are");
 inline uint8_t law_error(Status s) { return uint8_t(uint8_t(Err::law) + uint8_t(s)); }
 
+// Bit 7 of an event's arg: the change came from the operator panel (docs/panel.md), not the shell. Set on
+// param (0x80 | the parameter), mode-auto and mode-manual (0x80) and saved (0x80 | the slot).
+constexpr uint8_t kEventFromPanel = 0x80;
+
 // The reset cause in `status` (reset=N) is the EventKind of the reset's event: 1 power-on, 2 external,
 // 3 brown-out, 4 watchdog, 16 bootloader; 0 none of them.
 
@@ -84,6 +88,12 @@ inline const char* event_arg_name(EventKind k) {
         case EventKind::eeprom_corrupt: return "bits";
         default: return nullptr;
     }
+}
+
+// The kinds the panel makes, whose arg may carry kEventFromPanel.
+inline bool event_has_source(EventKind k) {
+    return k == EventKind::param_changed || k == EventKind::saved || k == EventKind::mode_auto ||
+           k == EventKind::mode_manual;
 }
 
 // status's reset=N: "power-on" ... "bootloader", "unknown" for 0.

@@ -1,0 +1,186 @@
+#include "panel.hpp"
+
+#include <avr/io.h>
+#include <avr/pgmspace.h>
+
+#include "../drivers/buttons.hpp"
+#include "../drivers/lcd.hpp"
+#include "control.hpp"
+#include "event_log.hpp"
+#include "psapp/protocol_codes.hpp"
+#include "shell.hpp"
+#include "text.hpp"
+#include "units.hpp"
+
+using namespace pscontrol;
+
+namespace {
+constexpr uint8_t kStepCounts = 8;  // Timer2 at 8 MHz / 1024: 8 counts = 1.024 ms, the panel's step
+constexpr uint8_t kRefreshSteps = 244;  // ~0.25 s: the screen's values printed again
+constexpr uint8_t kNoteSteps = 244;     // 4 refreshes: an "err N" or "saved" stays ~1 s
+constexpr uint8_t kSaved = 0xFF;        // the note "saved" (else an err code)
+
+// The screens in MENU order: the dashboard, the parameters, save.
+const ParamId kScreenParam[] PROGMEM = {ParamId::w,  ParamId::kr,  ParamId::ti,   ParamId::td, ParamId::tv,
+                                        ParamId::eps, ParamId::algo, ParamId::mode, ParamId::m};
+constexpr uint8_t kDashboard = 0, kSave = sizeof kScreenParam + 1, kScreens = kSave + 1;
+
+// The power-on sequence (HD44780 datasheet, figure 24), a nibble a step: 3 (then >= 4.1 ms), 3 (>= 100
+// us), 3, 2: 4-bit; then function set 0x28 (2 lines), display on 0x0C (no cursor), entry mode 0x06. No
+// clear: every character is written anyway.
+const uint8_t kInit[] PROGMEM = {0x33, 0x32, 0x28, 0x0C, 0x06};
+constexpr uint8_t kInitNibbles = 2 * sizeof kInit;
+constexpr uint8_t kPowerOnSteps = 50;  // > 40 ms after the supply (15 ms at 4.5 V)
+
+const char kModeWords[] PROGMEM = "MAN\0AUTO";
+
+struct Panel {
+    char screen[32];    // the LCD's two lines, rewritten a byte a step
+    uint8_t t2;         // Timer2's count at the current step
+    uint8_t wait;       // steps still to wait in the power-on sequence
+    uint8_t init;       // nibbles of kInit written
+    uint8_t at;         // the LCD byte this step: 0 line 1's address, 1..16, 17 line 2's address, 18..33
+    uint8_t shown;      // the screen
+    uint8_t field;      // the next field to print (a screen is printed again from field 0)
+    uint8_t refresh;    // steps to the next printing
+    uint8_t note;       // 0: none; kSaved; else "err N" in place of the value
+    uint8_t note_left;  // steps the note still shows
+} g_p;
+
+void source_panel(bool on) { g_event_source = on ? kEventFromPanel : 0; }
+
+// A parameter or the mode changed by the panel: through control_set() like the shell's `set`, logged
+// with the panel as the source; a value beyond the parameter's range is refused as the shell's parser
+// refuses it (err 2).
+void change(Panel& p, ParamId id, int32_t v) {
+    uint8_t e = uint8_t(Err::out_of_range);
+    if (param_in_range(id, v)) {
+        source_panel(true);
+        const Status s = control_set(id, v);
+        source_panel(false);
+        e = s == Status::ok ? 0 : law_error(s);
+    }
+    if (e) {
+        p.note = e;
+        p.note_left = kNoteSteps;
+    }
+}
+
+// MINUS/PLUS on a parameter: the previous/next choice, or one raw unit (0.001), x10 every 0.8 s held
+// (8 repeats) up to 1.000.
+const uint16_t kSteps[] PROGMEM = {1, 10, 100, 1000};
+void step_param(Panel& p, ParamId id, bool up) {
+    uint8_t k = uint8_t(buttons_repeats() >> 3);
+    if (k > 3 || param_is_enum(id)) k = param_is_enum(id) ? 0 : 3;
+    const int32_t d = pgm_read_word(&kSteps[k]);
+    const int32_t v = control_params().get(id);
+    change(p, id, up ? v + d : v - d);
+}
+
+ParamId screen_param(uint8_t screen) { return ParamId(pgm_read_byte(&kScreenParam[screen - 1])); }
+
+bool automatic() { return control_params().get(ParamId::mode) != 0; }
+
+void act(Panel& p, uint8_t b) {
+    const uint8_t s = p.shown;
+    if (b & kMenu) {
+        p.shown = uint8_t(s + 1 == kScreens ? kDashboard : s + 1);
+        p.note = 0;
+    }
+    if (s == kSave) {
+        if (b & kOk) {
+            p.note = shell_save_for_panel() ? 0 : uint8_t(Err::busy);  // "saved" follows: panel_saved()
+            p.note_left = kNoteSteps;
+        }
+        return;
+    }
+    ParamId id = ParamId::m;  // the dashboard: S2/S3 move m in manual
+    if (s != kDashboard) id = screen_param(s);
+    else if (b & kOk) change(p, ParamId::mode, !automatic());  // bumpless, as the shell's `mode`
+    else if (automatic()) return;
+    if (b & (kMinus | kPlus)) step_param(p, id, b & kPlus);
+}
+
+// Field f of the screen: the dashboard has four of 8 characters (w, y, m, the mode), the others two
+// lines. Written over in place (blanks only after the text: no flicker).
+void print_field(Panel& p, uint8_t f) {
+    const uint8_t s = p.shown;
+    const uint8_t width = s == kDashboard ? 8 : 16;
+    char* const start = p.screen + f * width;
+    g_text_to = start;
+    if (s == kDashboard) {
+        const Sample& smp = shell_sample();
+        if (f < 3) {
+            line_c(char(pgm_read_byte(PSTR("wym") + f)));
+            line_fixed(counts_to_mv(uint16_t((&smp.w)[f])), 3);  // w, y, u in a row (shell.cpp)
+            line_c('V');
+        } else {
+            line_P(word_at(kModeWords, automatic()));
+            line_c(' ');
+            line_c(smp.sat > 0 ? '^' : smp.sat < 0 ? 'v' : ' ');
+        }
+    } else if (f == 0) {
+        line_P(s == kSave ? PSTR("save?") : param_name(screen_param(s)));
+    } else if (p.note) {
+        if (p.note == kSaved) line_P(PSTR("saved"));
+        else line_err(p.note);
+    } else if (s == kSave) {
+        line_P(PSTR("S4=yes"));
+    } else {
+        put_param_value(screen_param(s));
+    }
+    while (g_text_to != start + width) line_c(' ');
+    g_text_to = nullptr;
+}
+
+// The next byte to the LCD: the screen, line 1 then line 2, each after its DDRAM address.
+void lcd_step(Panel& p) {
+    uint8_t at = p.at;
+    if (at == 0) lcd_write(0x80, false);
+    else if (at == 17) lcd_write(0xC0, false);
+    else lcd_write(uint8_t(p.screen[at - 1 - (at > 17)]), true);
+    if (++at == 34) at = 0;
+    p.at = at;
+}
+}  // namespace
+
+void panel_init() {
+    lcd_init();
+    TCCR2B = (1 << CS22) | (1 << CS21) | (1 << CS20);  // Timer2 free-running at 8 MHz / 1024, no interrupt
+    g_p.wait = kPowerOnSteps;
+}
+
+void panel_service() {
+    Panel& p = g_p;
+    if (uint8_t(TCNT2 - p.t2) < kStepCounts) return;
+    p.t2 = uint8_t(p.t2 + kStepCounts);
+    const uint8_t b = buttons_step();  // first: the lines have been inputs since the last LCD byte
+    if (p.wait) {
+        --p.wait;
+    } else if (p.init < kInitNibbles) {
+        const uint8_t n = pgm_read_byte(&kInit[p.init >> 1]);
+        lcd_nibble(p.init & 1 ? n & 0x0F : n >> 4);
+        if (p.init++ == 0) p.wait = 5;  // >= 4.1 ms after the first
+    } else {
+        lcd_step(p);
+    }
+    if (b) {
+        act(p, b);
+        p.field = 0;  // printed again at once
+    }
+    if (p.note_left && !--p.note_left) {
+        p.note = 0;
+        p.field = 0;
+    }
+    if (!--p.refresh) {
+        p.refresh = kRefreshSteps;
+        p.field = 0;
+    }
+    if (p.field < (p.shown == kDashboard ? 4 : 2)) print_field(p, p.field++);
+}
+
+void panel_saved(uint8_t err) {
+    g_p.note = err ? err : kSaved;
+    g_p.note_left = kNoteSteps;
+    g_p.field = 0;
+}

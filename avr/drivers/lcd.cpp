@@ -1,0 +1,39 @@
+#include "lcd.hpp"
+
+#include <avr/io.h>
+
+#include "../board/board_map.hpp"
+
+namespace {
+constexpr uint8_t kData = board::kLcdDataPortCMask;
+constexpr uint8_t kRs = 1 << board::kLcdRsPortDBit, kE = 1 << board::kLcdEPortDBit;
+static_assert(board::kLcdDataPortCShift == 0 && kData == 0x0F, "D4..D7 are PC0..PC3: a nibble as it is");
+
+// The data lines back to inputs with pull-ups (the buttons' idle level); the LCD ignores them while E is low.
+void release() {
+    PORTC |= kData;
+    DDRC &= uint8_t(~kData);
+}
+}  // namespace
+
+void lcd_init() {
+    DDRD |= kRs | kE;
+    release();
+}
+
+void lcd_nibble(uint8_t n) {
+    PORTC = uint8_t((PORTC & ~kData) | n);  // (PC4, PC5 are the ADC's: left as they are)
+    DDRC |= kData;
+    PORTD |= kE;
+    // E high >= 450 ns: 4 cycles at 8 MHz with the CBI's own (tEH; the data set up long before)
+    asm volatile("nop\n\tnop\n\tnop");
+    PORTD &= uint8_t(~kE);
+}
+
+void lcd_write(uint8_t b, bool data) {
+    if (data) PORTD |= kRs;
+    else PORTD &= uint8_t(~kRs);
+    lcd_nibble(uint8_t(__builtin_avr_swap(b) & 0x0F));  // high nibble first
+    lcd_nibble(uint8_t(b & 0x0F));  // E's cycle (>= 1 us from rise to rise) is the nibble's code in between
+    release();
+}
