@@ -31,7 +31,7 @@ set(PSCONTROL_SOURCES
   drivers/adc.cpp drivers/bootloader.cpp drivers/pwm.cpp drivers/reset_cause.cpp drivers/tick.cpp drivers/uart.cpp)
 # The operator panel (issue 14, docs/panel.md): the LCD and the buttons. In the larger parts' images; not
 # yet in the ATmega88's, which it does not fit (the size probe below always includes it: its bytes are
-# known; docs/firmware.md).
+# known: build/fw/pscontrol-sizeprobe.modules.txt).
 if(AVR_MCU STREQUAL "atmega88")
   set(_panel_default OFF)
 else()

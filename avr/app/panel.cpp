@@ -20,10 +20,12 @@ constexpr uint8_t kRefreshSteps = 244;  // ~0.25 s: the screen's values printed 
 constexpr uint8_t kNoteSteps = 244;     // 4 refreshes: an "err N" or "saved" stays ~1 s
 constexpr uint8_t kSaved = 0xFF;        // the note "saved" (else an err code)
 
-// The screens in MENU order: the dashboard, the parameters, save.
-const ParamId kScreenParam[] PROGMEM = {ParamId::w,  ParamId::kr,  ParamId::ti,   ParamId::td, ParamId::tv,
-                                        ParamId::eps, ParamId::algo, ParamId::mode, ParamId::m};
-constexpr uint8_t kDashboard = 0, kSave = sizeof kScreenParam + 1, kScreens = kSave + 1;
+// The screens in MENU order, by their parameters: the dashboard (m: moved in manual), the parameter
+// screens, save (none: m as a filler).
+const ParamId kScreenParam[] PROGMEM = {ParamId::m,  ParamId::w,    ParamId::kr,   ParamId::ti,
+                                        ParamId::td, ParamId::tv,   ParamId::eps,  ParamId::algo,
+                                        ParamId::mode, ParamId::m,  ParamId::m};
+constexpr uint8_t kDashboard = 0, kSave = sizeof kScreenParam - 1, kScreens = kSave + 1;
 
 // The power-on sequence (HD44780 datasheet, figure 24), a nibble a step: 3 (then >= 4.1 ms), 3 (>= 100
 // us), 3, 2: 4-bit; then function set 0x28 (2 lines), display on 0x0C (no cursor), entry mode 0x06. No
@@ -41,13 +43,17 @@ struct Panel {
     uint8_t init;       // nibbles of kInit written
     uint8_t at;         // the LCD byte this step: 0 line 1's address, 1..16, 17 line 2's address, 18..33
     uint8_t shown;      // the screen
+    ParamId id;         // its parameter (the dashboard's: m, moved in manual)
     uint8_t field;      // the next field to print (a screen is printed again from field 0)
     uint8_t refresh;    // steps to the next printing
     uint8_t note;       // 0: none; kSaved; else "err N" in place of the value
     uint8_t note_left;  // steps the note still shows
 } g_p;
 
-void source_panel(bool on) { g_event_source = on ? kEventFromPanel : 0; }
+void show_note(Panel& p, uint8_t note) {
+    p.note = note;
+    p.note_left = kNoteSteps;
+}
 
 // A parameter or the mode changed by the panel: through control_set() like the shell's `set`, logged
 // with the panel as the source; a value beyond the parameter's range is refused as the shell's parser
@@ -55,50 +61,49 @@ void source_panel(bool on) { g_event_source = on ? kEventFromPanel : 0; }
 void change(Panel& p, ParamId id, int32_t v) {
     uint8_t e = uint8_t(Err::out_of_range);
     if (param_in_range(id, v)) {
-        source_panel(true);
+        g_event_source = kEventFromPanel;
         const Status s = control_set(id, v);
-        source_panel(false);
-        e = s == Status::ok ? 0 : law_error(s);
+        g_event_source = 0;
+        if (s == Status::ok) return;
+        e = law_error(s);
     }
-    if (e) {
-        p.note = e;
-        p.note_left = kNoteSteps;
-    }
+    show_note(p, e);
 }
 
-// MINUS/PLUS on a parameter: the previous/next choice, or one raw unit (0.001), x10 every 0.8 s held
-// (8 repeats) up to 1.000.
+// MINUS/PLUS: the previous/next choice, or one raw unit (0.001), x10 every 0.8 s held (8 repeats) up
+// to 1.000.
 const uint16_t kSteps[] PROGMEM = {1, 10, 100, 1000};
-void step_param(Panel& p, ParamId id, bool up) {
-    uint8_t k = uint8_t(buttons_repeats() >> 3);
-    if (k > 3 || param_is_enum(id)) k = param_is_enum(id) ? 0 : 3;
+void step_param(Panel& p, bool up) {
+    const ParamId id = p.id;
+    uint8_t k = 0;
+    if (!param_is_enum(id)) {
+        k = uint8_t(buttons_repeats() >> 3);
+        if (k > 3) k = 3;
+    }
     const int32_t d = pgm_read_word(&kSteps[k]);
     const int32_t v = control_params().get(id);
     change(p, id, up ? v + d : v - d);
 }
 
-ParamId screen_param(uint8_t screen) { return ParamId(pgm_read_byte(&kScreenParam[screen - 1])); }
-
-bool automatic() { return control_params().get(ParamId::mode) != 0; }
-
 void act(Panel& p, uint8_t b) {
     const uint8_t s = p.shown;
     if (b & kMenu) {
-        p.shown = uint8_t(s + 1 == kScreens ? kDashboard : s + 1);
+        const uint8_t next = uint8_t(s + 1 == kScreens ? kDashboard : s + 1);
+        p.shown = next;
+        p.id = ParamId(pgm_read_byte(&kScreenParam[next]));
         p.note = 0;
+        return;  // (with another button: that one is for the screen it was pressed on: ignored)
     }
     if (s == kSave) {
-        if (b & kOk) {
-            p.note = shell_save_for_panel() ? 0 : uint8_t(Err::busy);  // "saved" follows: panel_saved()
-            p.note_left = kNoteSteps;
-        }
+        if (b & kOk) show_note(p, shell_save_for_panel() ? 0 : uint8_t(Err::busy));  // "saved": panel_saved()
         return;
     }
-    ParamId id = ParamId::m;  // the dashboard: S2/S3 move m in manual
-    if (s != kDashboard) id = screen_param(s);
-    else if (b & kOk) change(p, ParamId::mode, !automatic());  // bumpless, as the shell's `mode`
-    else if (automatic()) return;
-    if (b & (kMinus | kPlus)) step_param(p, id, b & kPlus);
+    if (s == kDashboard) {
+        const bool automatic = control_params().get(ParamId::mode) != 0;
+        if (b & kOk) return change(p, ParamId::mode, !automatic);  // bumpless, as the shell's `mode`
+        if (automatic) return;  // S2/S3 move m in manual only
+    }
+    if (b & (kMinus | kPlus)) step_param(p, b & kPlus);
 }
 
 // Field f of the screen: the dashboard has four of 8 characters (w, y, m, the mode), the others two
@@ -115,19 +120,19 @@ void print_field(Panel& p, uint8_t f) {
             line_fixed(counts_to_mv(uint16_t((&smp.w)[f])), 3);  // w, y, u in a row (shell.cpp)
             line_c('V');
         } else {
-            line_P(word_at(kModeWords, automatic()));
+            line_P(word_at(kModeWords, smp.automatic));
             line_c(' ');
             line_c(smp.sat > 0 ? '^' : smp.sat < 0 ? 'v' : ' ');
         }
     } else if (f == 0) {
-        line_P(s == kSave ? PSTR("save?") : param_name(screen_param(s)));
+        line_P(s == kSave ? PSTR("save?") : param_name(p.id));
     } else if (p.note) {
         if (p.note == kSaved) line_P(PSTR("saved"));
         else line_err(p.note);
     } else if (s == kSave) {
         line_P(PSTR("S4=yes"));
     } else {
-        put_param_value(screen_param(s));
+        put_param_value(p.id);
     }
     while (g_text_to != start + width) line_c(' ');
     g_text_to = nullptr;
@@ -148,9 +153,10 @@ void panel_init() {
     lcd_init();
     TCCR2B = (1 << CS22) | (1 << CS21) | (1 << CS20);  // Timer2 free-running at 8 MHz / 1024, no interrupt
     g_p.wait = kPowerOnSteps;
+    g_p.id = ParamId::m;  // the dashboard's
 }
 
-void panel_service() {
+__attribute__((noinline)) void panel_service() {  // one symbol: bench_firmware times it
     Panel& p = g_p;
     if (uint8_t(TCNT2 - p.t2) < kStepCounts) return;
     p.t2 = uint8_t(p.t2 + kStepCounts);
@@ -176,7 +182,11 @@ void panel_service() {
         p.refresh = kRefreshSteps;
         p.field = 0;
     }
-    if (p.field < (p.shown == kDashboard ? 4 : 2)) print_field(p, p.field++);
+    const uint8_t f = p.field;
+    if (f < (p.shown == kDashboard ? 4 : 2)) {
+        p.field = uint8_t(f + 1);
+        print_field(p, f);
+    }
 }
 
 void panel_saved(uint8_t err) {
