@@ -8,6 +8,7 @@
 #include "control.hpp"
 #include "event_log.hpp"
 #include "psapp/protocol_codes.hpp"
+#include "sampler.hpp"
 #include "shell.hpp"
 #include "text.hpp"
 #include "units.hpp"
@@ -15,9 +16,8 @@
 using namespace pscontrol;
 
 namespace {
-constexpr uint8_t kStepCounts = 8;  // Timer2 at 8 MHz / 1024: 8 counts = 1.024 ms, the panel's step
-constexpr uint8_t kRefreshSteps = 244;  // ~0.25 s: the screen's values printed again
-constexpr uint8_t kNoteSteps = 244;     // 4 refreshes: an "err N" or "saved" stays ~1 s
+constexpr uint8_t kRefreshSteps = 250;  // 0.25 s: the screen's values printed again
+constexpr uint8_t kNoteSteps = 250;     // 4 refreshes: an "err N" or "saved" stays ~1 s
 constexpr uint8_t kSaved = 0xFF;        // the note "saved" (else an err code)
 
 // The screens in MENU order, by their parameters: the dashboard (m: moved in manual), the parameter
@@ -38,7 +38,7 @@ const char kModeWords[] PROGMEM = "MAN\0AUTO";
 
 struct Panel {
     char screen[32];    // the LCD's two lines, rewritten a byte a step
-    uint8_t t2;         // Timer2's count at the current step
+    uint8_t phase;      // the sampler's phase (ms since the last sampling instant, low byte) at this step
     uint8_t wait;       // steps still to wait in the power-on sequence
     uint8_t init;       // nibbles of kInit written
     uint8_t at;         // the LCD byte this step: 0 line 1's address, 1..16, 17 line 2's address, 18..33
@@ -151,15 +151,16 @@ void lcd_step(Panel& p) {
 
 void panel_init() {
     lcd_init();
-    TCCR2B = (1 << CS22) | (1 << CS21) | (1 << CS20);  // Timer2 free-running at 8 MHz / 1024, no interrupt
     g_p.wait = kPowerOnSteps;
     g_p.id = ParamId::m;  // the dashboard's
 }
 
 __attribute__((noinline)) void panel_service() {  // one symbol: bench_firmware times it
     Panel& p = g_p;
-    if (uint8_t(TCNT2 - p.t2) < kStepCounts) return;
-    p.t2 = uint8_t(p.t2 + kStepCounts);
+    // A step a tick: the sampler's millisecond phase (its low byte: one atomic read) has moved on.
+    const uint8_t phase = uint8_t(sampler_detail::g_s.phase);
+    if (phase == p.phase) return;
+    p.phase = phase;
     const uint8_t b = buttons_step();  // first: the lines have been inputs since the last LCD byte
     if (p.wait) {
         --p.wait;
@@ -182,8 +183,11 @@ __attribute__((noinline)) void panel_service() {  // one symbol: bench_firmware 
         p.refresh = kRefreshSteps;
         p.field = 0;
     }
+    // A field (up to ~0.3 ms: a number's digits) is printed just after a tick, so it ends long before the
+    // next one, and not in the millisecond of a sampling instant (phase 0: the conversion ends and the
+    // control step runs in it): the panel never delays a control update.
     const uint8_t f = p.field;
-    if (f < (p.shown == kDashboard ? 4 : 2)) {
+    if (f < (p.shown == kDashboard ? 4 : 2) && phase) {
         p.field = uint8_t(f + 1);
         print_field(p, f);
     }
