@@ -28,6 +28,7 @@ void lcd_nibble(uint8_t n) {
     // E high >= 450 ns: 4 cycles at 8 MHz with the CBI's own (tEH; the data set up long before)
     asm volatile("nop\n\tnop\n\tnop");
     PORTD &= uint8_t(~kE);
+    release();  // (also between a byte's nibbles: E is low)
 }
 
 void lcd_write(uint8_t b, bool data) {
@@ -35,5 +36,4 @@ void lcd_write(uint8_t b, bool data) {
     else PORTD &= uint8_t(~kRs);
     lcd_nibble(uint8_t(__builtin_avr_swap(b) & 0x0F));  // high nibble first
     lcd_nibble(uint8_t(b & 0x0F));  // E's cycle (>= 1 us from rise to rise) is the nibble's code in between
-    release();
 }
