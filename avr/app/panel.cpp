@@ -37,11 +37,13 @@ constexpr uint8_t kPowerOnSteps = 50;  // > 40 ms after the supply (15 ms at 4.5
 const char kModeWords[] PROGMEM = "MAN\0AUTO";
 
 struct Panel {
-    char screen[32];    // the LCD's two lines, rewritten a byte a step
+    char screen[32];    // the two lines as the fields print them
+    char lcd[32];       // what the LCD shows (0: not known: after reset)
     uint8_t phase;      // the sampler's phase (ms since the last sampling instant, low byte) at this step
     uint8_t wait;       // steps still to wait in the power-on sequence
     uint8_t init;       // nibbles of kInit written
-    uint8_t at;         // the LCD byte this step: 0 line 1's address, 1..16, 17 line 2's address, 18..33
+    uint8_t scan;       // where the search for a character to write goes on
+    uint8_t ddram;      // the LCD's address counter (0xFF: not known)
     uint8_t shown;      // the screen
     ParamId id;         // its parameter (the dashboard's: m, moved in manual)
     uint8_t field;      // the next field to print (a screen is printed again from field 0)
@@ -49,6 +51,8 @@ struct Panel {
     uint8_t note;       // 0: none; kSaved; else "err N" in place of the value
     uint8_t note_left;  // steps the note still shows
 } g_p;
+
+bool automatic() { return uint8_t(control_params().get(ParamId::mode)) != 0; }  // 0..1: the low byte
 
 void show_note(Panel& p, uint8_t note) {
     p.note = note;
@@ -99,9 +103,9 @@ void act(Panel& p, uint8_t b) {
         return;
     }
     if (s == kDashboard) {
-        const bool automatic = control_params().get(ParamId::mode) != 0;
-        if (b & kOk) return change(p, ParamId::mode, !automatic);  // bumpless, as the shell's `mode`
-        if (automatic) return;  // S2/S3 move m in manual only
+        const bool on = automatic();
+        if (b & kOk) return change(p, ParamId::mode, !on);  // bumpless, as the shell's `mode`
+        if (on) return;  // S2/S3 move m in manual only
     }
     if (b & (kMinus | kPlus)) step_param(p, b & kPlus);
 }
@@ -120,7 +124,7 @@ void print_field(Panel& p, uint8_t f) {
             line_fixed(counts_to_mv(uint16_t((&smp.w)[f])), 3);  // w, y, u in a row (shell.cpp)
             line_c('V');
         } else {
-            line_P(word_at(kModeWords, smp.automatic));
+            line_P(word_at(kModeWords, automatic()));  // the mode in force (the step's lags up to T_v)
             line_c(' ');
             line_c(smp.sat > 0 ? '^' : smp.sat < 0 ? 'v' : ' ');
         }
@@ -138,20 +142,31 @@ void print_field(Panel& p, uint8_t f) {
     g_text_to = nullptr;
 }
 
-// The next byte to the LCD: the screen, line 1 then line 2, each after its DDRAM address.
+// The next byte to the LCD: the next character of the screen the LCD does not show yet, after its DDRAM
+// address when the LCD's counter is elsewhere. Only changes are written, so the LCD is quiet while the
+// screen stays the same (and the harness sees a settled screen).
 void lcd_step(Panel& p) {
-    uint8_t at = p.at;
-    if (at == 0) lcd_write(0x80, false);
-    else if (at == 17) lcd_write(0xC0, false);
-    else lcd_write(uint8_t(p.screen[at - 1 - (at > 17)]), true);
-    if (++at == 34) at = 0;
-    p.at = at;
+    uint8_t i = p.scan;
+    for (uint8_t n = sizeof p.screen; p.screen[i] == p.lcd[i]; i = uint8_t((i + 1) & 31))
+        if (!--n) return;  // all written
+    p.scan = i;
+    const uint8_t a = uint8_t((i & 16) << 2 | (i & 15));  // line 2 at 0x40
+    if (p.ddram != a) {
+        lcd_write(uint8_t(0x80 | a), false);  // set DDRAM address
+        p.ddram = a;
+        return;
+    }
+    const char c = p.screen[i];
+    lcd_write(uint8_t(c), true);
+    p.lcd[i] = c;
+    p.ddram = uint8_t(a + 1);  // (after column 15: 0x10, not line 2's 0x40)
 }
 }  // namespace
 
 void panel_init() {
     lcd_init();
     g_p.wait = kPowerOnSteps;
+    g_p.ddram = 0xFF;
     g_p.id = ParamId::m;  // the dashboard's
 }
 
