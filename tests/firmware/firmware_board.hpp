@@ -16,8 +16,9 @@ struct FirmwareBoard {
     std::vector<std::string> replies;  // lines starting with ok / err
     std::vector<std::string> lines;    // everything
     // With a bootloader the board starts in it (1 s listening, then the application).
-    explicit FirmwareBoard(const std::string& eeprom = "", const char* image = FW_IMAGE, const char* boot = "")
-        : board(pssim::BoardOptions{image, boot, eeprom, false, FW_MCU}) {
+    explicit FirmwareBoard(const std::string& eeprom = "", const char* image = FW_IMAGE, const char* boot = "",
+                           const char* mcu = FW_MCU)
+        : board(pssim::BoardOptions{image, boot, eeprom, false, mcu}) {
         board.uart().on_line([this](double, const std::string& l) {
             lines.push_back(l);
             if (l.rfind("ok", 0) == 0 || l.rfind("err", 0) == 0) replies.push_back(l);
