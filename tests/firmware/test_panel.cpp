@@ -119,6 +119,9 @@ TEST(FirmwarePanel, DashboardShowsTheLoopWithinOneLsb) {
         EXPECT_EQ(l1.substr(7, 5), " AUTO") << l1;
     }
     EXPECT_TRUE(p.board.lcd().faults().empty()) << p.board.lcd().faults().front();
+    // no button pressed: the lines read high (the pull-ups), nothing acted: still the dashboard, no change
+    for (const auto& l : events_from(p)) EXPECT_EQ(std::stol(l.substr(l.rfind(' ') + 1)) & 0x80, 0) << l;
+    fwtest::expect_ram_budget(p.board, "panel, 5.5 s of fig12");  // the panel's RAM within the ATmega88's budget
 }
 
 TEST(FirmwarePanel, ModeSwitchFromThePanelIsBumpless) {
