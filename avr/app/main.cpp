@@ -6,6 +6,7 @@
 #include <avr/sleep.h>
 
 #include "../drivers/adc.hpp"
+#include "../drivers/flags.hpp"
 #include "boot_layout.h"
 #include "../drivers/pwm.hpp"
 #include "../drivers/reset_cause.hpp"
@@ -71,7 +72,17 @@ __attribute__((OS_main)) int main() {
         panel_service();  // last: a step of the LCD and buttons (<= one number printed) per pass
 #endif
         // Idle until the next interrupt (tick, ADC, UART); the tick wakes us at least every millisecond.
+#if PSC_PANEL
+        // Not when a sample came while the pass ran: the panel's step makes the pass after the sampling
+        // tick long enough to meet the conversion's end, whose control step would then wait for the next
+        // tick (measured: 0.5 ms on average, bench_firmware). SEI's next instruction runs before any
+        // interrupt: none can come between the test and the sleep unseen.
+        cli();
+        if (flags::test(flags::kSampleReady)) sei();
+        else asm volatile("sei\n\tsleep" ::: "memory");
+#else
         // Nothing is tested before: work that an interrupt brings while the pass runs waits <= 1 ms.
         sleep_cpu();
+#endif
     }
 }

@@ -43,6 +43,7 @@ struct Panel {
     uint8_t wait;       // steps still to wait in the power-on sequence
     uint8_t init;       // nibbles of kInit written
     uint8_t scan;       // where the search for a character to write goes on
+    bool dirty;         // screen may differ from lcd (a field printed since the last search found none)
     uint8_t ddram;      // the LCD's address counter (0xFF: not known)
     uint8_t shown;      // the screen
     ParamId id;         // its parameter (the dashboard's: m, moved in manual)
@@ -140,15 +141,20 @@ void print_field(Panel& p, uint8_t f) {
     }
     while (g_text_to != start + width) line_c(' ');
     g_text_to = nullptr;
+    p.dirty = true;
 }
 
 // The next byte to the LCD: the next character of the screen the LCD does not show yet, after its DDRAM
 // address when the LCD's counter is elsewhere. Only changes are written, so the LCD is quiet while the
 // screen stays the same (and the harness sees a settled screen).
 void lcd_step(Panel& p) {
+    if (!p.dirty) return;
     uint8_t i = p.scan;
     for (uint8_t n = sizeof p.screen; p.screen[i] == p.lcd[i]; i = uint8_t((i + 1) & 31))
-        if (!--n) return;  // all written
+        if (!--n) {  // all written
+            p.dirty = false;
+            return;
+        }
     p.scan = i;
     const uint8_t a = uint8_t((i & 16) << 2 | (i & 15));  // line 2 at 0x40
     if (p.ddram != a) {
