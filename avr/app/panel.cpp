@@ -68,31 +68,11 @@ void show_note(Panel& p, uint8_t err) {
     p.field = 0;
 }
 
-// A parameter or the mode changed by the panel: through control_set() like the shell's `set`, logged
-// with the panel as the source; a value beyond the parameter's range is refused as the shell's parser
-// refuses it (err 2). (Every range starts at 0 or above, and the old value is in it.)
-void change(Panel& p, ParamId id, int32_t v) {
-    uint8_t e = uint8_t(Err::out_of_range);
-    if (param_in_range(id, v)) {
-        g_event_source = kEventFromPanel;
-        const Status s = control_set(id, v);
-        g_event_source = 0;
-        if (s == Status::ok) return;
-        e = law_error(s);
-    }
-    show_note(p, e);
-}
+const int16_t kSteps[] PROGMEM = {1, 10, 100, 1000};
 
-// MINUS/PLUS: the previous/next choice, or one raw unit (0.001), x10 every 8 repeats held up to 1.000.
-const uint16_t kSteps[] PROGMEM = {1, 10, 100, 1000};
-void step_param(Panel& p, bool up) {
-    const ParamId id = p.id;
-    const uint8_t k = param_is_enum(id) ? 0 : uint8_t(buttons_repeats() >> 3);  // (0..3)
-    int32_t d = pgm_read_word(&kSteps[k]);
-    if (!up) d = -d;
-    change(p, id, control_params().get(id) + d);
-}
-
+// A button on a screen. A parameter or the mode is changed through control_set() like the shell's `set`,
+// logged with the panel as the source; a value beyond the parameter's range is refused as the shell's
+// parser refuses it (err 2).
 void act(Panel& p, uint8_t b) {
     const uint8_t s = p.shown;
     if (b & kMenu) {
@@ -106,12 +86,29 @@ void act(Panel& p, uint8_t b) {
         if ((b & kOk) && !shell_save_for_panel()) show_note(p, uint8_t(Err::busy));  // "saved": panel_saved()
         return;
     }
-    if (s == kDashboard) {
-        const bool on = automatic();
-        if (b & kOk) return change(p, ParamId::mode, !on);  // bumpless, as the shell's `mode`
-        if (on) return;  // S2/S3 move m in manual only
+    ParamId id = p.id;
+    int32_t v;
+    if (s == kDashboard && (b & kOk)) {  // manual/auto, bumpless as the shell's `mode`
+        id = ParamId::mode;
+        v = !automatic();
+    } else {
+        // S2/S3 (on the dashboard: m in manual only): the previous/next choice, or one raw unit (0.001),
+        // x10 every 8 repeats held, up to 1.000
+        if (!(b & (kMinus | kPlus)) || (s == kDashboard && automatic())) return;
+        const uint8_t k = param_is_enum(id) ? 0 : uint8_t(buttons_repeats() >> 3);  // (0..3)
+        int16_t d = int16_t(pgm_read_word(&kSteps[k]));
+        if (!(b & kPlus)) d = int16_t(-d);
+        v = control_params().get(id) + d;
     }
-    if (b & (kMinus | kPlus)) step_param(p, b & kPlus);
+    uint8_t e = uint8_t(Err::out_of_range);
+    if (param_in_range(id, v)) {
+        g_event_source = kEventFromPanel;
+        const Status st = control_set(id, v);
+        g_event_source = 0;
+        if (st == Status::ok) return;
+        e = law_error(st);
+    }
+    show_note(p, e);
 }
 
 // Field h (a half line) of the screen: the dashboard has four of 8 characters (w, y, m, the mode), the

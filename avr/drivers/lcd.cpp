@@ -18,7 +18,7 @@ void release() {
 
 void lcd_init() {
     DDRD |= kRs | kE;
-    release();
+    PORTC |= kData;  // (DDRC is 0 after reset: inputs)
 }
 
 void lcd_nibble(uint8_t n) {
