@@ -112,11 +112,14 @@ void act(Panel& p, uint8_t b) {
 }
 
 // Field h (a half line) of the screen: the dashboard has four of 8 characters (w, y, m, the mode), the
-// others two lines (h 0 and 2). A note shows in field 2. Written over in place (blanks only after the
-// text: no clear, no flicker).
+// others two lines (h 0 and 2). A note shows in field 2. Blanks, then the text over them: the LCD is
+// sent the field only after it is whole.
+const uint8_t kFieldAt[] PROGMEM = {1, 9, 18, 26};  // in lcd[]: after the commands at 0 and 17
 void print_field(Panel& p, uint8_t h) {
     const uint8_t s = p.shown;
-    char* const start = p.lcd + uint8_t(h * 8 + 1 + (h >> 1));  // after the commands at 0 and 17
+    char* const start = p.lcd + pgm_read_byte(&kFieldAt[h]);
+    char* q = start;
+    for (uint8_t n = s == kDashboard ? 8 : 16; n; --n) *q++ = ' ';
     g_text_to = start;
     if (h == 2 && p.note_left) {
         if (p.note) line_err(p.note);
@@ -139,8 +142,6 @@ void print_field(Panel& p, uint8_t h) {
     } else {
         put_param_value(p.id);
     }
-    char* const end = start + (s == kDashboard ? 8 : 16);
-    while (g_text_to != end) line_c(' ');
     g_text_to = nullptr;
     p.left = sizeof p.lcd;
 }

@@ -19,7 +19,9 @@ struct Buttons {
 }  // namespace
 
 uint8_t buttons_step() {
-    Buttons& b = g_b;
+    Buttons* bp = &g_b;
+    asm("" : "+r"(bp));  // by displacement from one pointer (LDD/STD, 2 B), not LDS/STS (4 B)
+    Buttons& b = *bp;
     // the lines have been inputs with pull-ups since the last LCD write (>= 1 ms: settled)
     const uint8_t raw = uint8_t(~PINC & board::kLcdDataPortCMask);
     const uint8_t last = b.raw;
