@@ -42,8 +42,7 @@ struct Panel {
     uint8_t phase;      // the sampler's phase (ms since the last sampling instant, low byte) at this step
     uint8_t tick;       // steps, wrapping: a reading of the buttons every 8, a refresh every 256
     uint8_t boot;       // steps of the power-on sequence so far
-    uint8_t pos;        // the next byte of lcd[] to send
-    uint8_t left;       // bytes still to send: all 34 after each print
+    uint8_t left;       // bytes of lcd[] still to send: all 34 (from the first) after each print
     uint8_t shown;      // the screen
     ParamId id;         // its parameter (the dashboard's: m, moved in manual)
     uint8_t field;      // the next field to print, in half lines (0..3; 4: done)
@@ -90,7 +89,7 @@ void act(Panel& p, uint8_t b) {
     int32_t v;
     if (s == kDashboard && (b & kOk)) {  // manual/auto, bumpless as the shell's `mode`
         id = ParamId::mode;
-        v = !automatic();
+        v = control_params().get(ParamId::mode) ^ 1;  // (0..1)
     } else {
         // S2/S3 (on the dashboard: m in manual only): the previous/next choice, or one raw unit (0.001),
         // x10 every 8 repeats held, up to 1.000
@@ -133,7 +132,7 @@ void print_field(Panel& p, uint8_t h) {
         } else {
             line_P(word_at(kModeWords, automatic()));  // the mode in force (the step's lags up to T_v)
             line_c(' ');
-            line_c(char(pgm_read_byte(PSTR("v ^") + 1 + smp.sat)));  // the saturation -1..1
+            line_c(char(pgm_read_byte(PSTR("v ^") + uint8_t(smp.sat + 1))));  // the saturation -1..1
         }
     } else if (!h) {
         line_P(s == kSave ? PSTR("save?") : param_name(p.id));
@@ -157,11 +156,10 @@ void lcd_step(Panel& p) {
         }
         return;
     }
-    if (!p.left) return;
-    --p.left;
-    const uint8_t i = p.pos;
-    p.pos = uint8_t(i == sizeof p.lcd - 1 ? 0 : i + 1);
-    const uint8_t c = uint8_t(p.lcd[i]);
+    const uint8_t n = p.left;
+    if (!n) return;
+    p.left = uint8_t(n - 1);
+    const uint8_t c = uint8_t(p.lcd[sizeof p.lcd - n]);
     lcd_write(c, !(c & 0x80));
 }
 }  // namespace
