@@ -89,7 +89,7 @@ void act(Panel& p, uint8_t b) {
     int32_t v;
     if (s == kDashboard && (b & kOk)) {  // manual/auto, bumpless as the shell's `mode`
         id = ParamId::mode;
-        v = control_params().get(ParamId::mode) ^ 1;  // (0..1)
+        v = uint8_t(uint8_t(control_params().get(ParamId::mode)) ^ 1);  // (0..1: the low byte)
     } else {
         // S2/S3 (on the dashboard: m in manual only): the previous/next choice, or one raw unit (0.001),
         // x10 every 8 repeats held, up to 1.000
