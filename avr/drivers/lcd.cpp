@@ -8,27 +8,26 @@ namespace {
 constexpr uint8_t kData = board::kLcdDataPortCMask;
 constexpr uint8_t kRs = 1 << board::kLcdRsPortDBit, kE = 1 << board::kLcdEPortDBit;
 static_assert(board::kLcdDataPortCShift == 0 && kData == 0x0F, "D4..D7 are PC0..PC3: a nibble as it is");
-
-// The data lines back to inputs with pull-ups (the buttons' idle level); the LCD ignores them while E is low.
-void release() {
-    PORTC |= kData;
-    DDRC &= uint8_t(~kData);
-}
+// Port C is the LCD's and the buttons' alone (PC4, PC5: the ADC's inputs, never outputs or pulled up;
+// PC6: RESET), so PORTC and DDRC are written whole (OUT), not read, changed and written back.
 }  // namespace
 
 void lcd_init() {
     DDRD |= kRs | kE;
-    PORTC |= kData;  // (DDRC is 0 after reset: inputs)
+    PORTC = kData;  // inputs (DDRC is 0 after reset) with pull-ups
 }
 
 void lcd_nibble(uint8_t n) {
-    PORTC = uint8_t((PORTC & ~kData) | n);  // (PC4, PC5 are the ADC's: left as they are)
-    DDRC |= kData;
+    PORTC = n;
+    DDRC = kData;
     PORTD |= kE;
     // E high >= 450 ns: 4 cycles at 8 MHz with the CBI's own (tEH; the data set up long before)
     asm volatile("nop\n\tnop\n\tnop");
     PORTD &= uint8_t(~kE);
-    release();  // (also between a byte's nibbles: E is low)
+    // the data lines back to inputs with pull-ups (the buttons' idle level; the LCD ignores them while E
+    // is low), also between a byte's nibbles
+    DDRC = 0;
+    PORTC = kData;
 }
 
 void lcd_write(uint8_t b, bool data) {
