@@ -259,14 +259,26 @@ TEST(FirmwarePanel, ShellAndPanelEditTheSameState) {
     p.press(1);
     EXPECT_EQ(p.line(1), "2.499           ");
     EXPECT_EQ(p.ask("get w"), "ok w=2.499");
-    // a held PLUS repeats after 0.5 s, every 0.1 s
-    p.press(2, 0.97);  // the press at 20 ms, repeats at 0.53, 0.63, 0.74, 0.84, 0.94 s
+    // a held PLUS repeats after 0.5 s, every 0.1 s (buttons read every 8 ms: the press 8..16 ms after the
+    // finger, repeats 0.496 s after it, then every 0.104 s)
+    p.press(2, 0.97);  // the press at ~0.016 s, repeats at ~0.51, 0.62, 0.72, 0.82, 0.93 s
     const std::string v = p.line(1);
     EXPECT_EQ(v, "2.505           ");
     EXPECT_EQ(p.ask("get w"), "ok w=" + v.substr(0, 5));
     p.run_for(0.3);
     p.menu(kDash - kW + 11);  // round to the dashboard
     EXPECT_EQ(p.line(0).substr(0, 7), "w2.505V") << p.line(0);
+}
+
+// Held longer, the step grows tenfold from the 8th repeat on (docs/firmware.md, the operator panel).
+TEST(FirmwarePanel, HeldButtonAcceleratesTenfold) {
+    Panel p;
+    p.run_for(0.2);
+    p.menu(kW);
+    p.press(2, 2.0);  // the press at ~0.016 s, 15 repeats from ~0.51 s, every 0.104 s, the last at ~1.97 s
+    // the press and repeats 1..7: 0.001 each; repeats 8..15: 0.010 each
+    EXPECT_EQ(p.line(1), "0.088           ");
+    EXPECT_EQ(p.ask("get w"), "ok w=0.088");
 }
 
 // A held button while the loop runs: the control is what it is without it (the panel is cooperative:
