@@ -1,9 +1,9 @@
-// The operator panel (docs/panel.md): the 2 x 16 LCD and the buttons S1..S4. A dashboard (w, y, m in
-// volts, the mode, the saturation) and a screen per parameter, edited through control_set() as the
-// shell's `set` is (the same ranges and refusals), and a save screen (the shell's `save`). Stepped once
-// a 1 ms tick (the sampler's phase moving on), in the first main-loop pass after the tick: one LCD byte,
-// one button reading and one field of the screen (at most one number printed, never in the millisecond
-// of a sampling instant).
+// The operator panel (docs/firmware.md, "The operator panel"): the 2 x 16 LCD and the buttons S1..S4.
+// A dashboard (w, y, m in volts, the mode, the saturation) and a screen per parameter, edited through
+// control_set() as the shell's `set` is (the same ranges and refusals), and a save screen (the shell's
+// `save`). Stepped once a 1 ms tick (the sampler's phase moving on), in the first main-loop pass after
+// the tick: at most one LCD byte, a button reading every 8th step, and at most one field of the screen
+// (at most one number printed, never in the millisecond of a sampling instant).
 #pragma once
 #include <stdint.h>
 

@@ -1,7 +1,8 @@
-// The operator panel (docs/panel.md) on the simulated board's LCD and buttons: the dashboard against the
-// data lines, the mode switch, parameter editing, refusals, saving, the shell and the panel editing the
-// same state, and a held button while the loop runs. The image with the panel: the ATmega328P's (the
-// ATmega88's has no room for it yet: docs/firmware.md).
+// The operator panel (docs/firmware.md, "The operator panel") on the simulated board's LCD and buttons:
+// the dashboard against the data lines, the mode switch, parameter editing, refusals, saving, the shell
+// and the panel editing the same state, a held button's acceleration, and a held button while the loop
+// runs. The image with the panel: the ATmega328P's (the ATmega88's has no room for it yet:
+// docs/firmware.md).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -34,7 +35,7 @@ struct Panel : FirmwareBoard {
     std::string line(int row) { return board.lcd().line(row); }
 };
 
-// The screens' places in MENU order (docs/panel.md)
+// The screens' places in MENU order (docs/firmware.md, "The operator panel")
 enum Screen { kDash = 0, kW, kKr, kTi, kTd, kTv, kEps, kAlgo, kMode, kM, kSave };
 
 // One data line's label:value pairs ("n:12,w:3000,y:2998,...").
