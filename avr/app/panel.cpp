@@ -35,8 +35,8 @@ constexpr uint8_t kBootSteps = kPowerOnSteps + sizeof kBoot;
 const char kModeWords[] PROGMEM = "MAN\0AUTO";
 
 struct Panel {
-    // What the LCD is sent, in order, over and over while the screen has changed: set DDRAM address 0,
-    // line 1, address 0x40, line 2 (a command has bit 7 set, a character never). No copy of what the LCD
+    // What the LCD is sent, in order, once after each print (a byte a step): set DDRAM address 0, line
+    // 1, address 0x40, line 2 (a command has bit 7 set, a character never). No copy of what the LCD
     // shows: a character written again over itself does not flicker.
     char lcd[34];
     uint8_t phase;      // the sampler's phase (ms since the last sampling instant, low byte) at this step
