@@ -32,7 +32,7 @@ constexpr uint8_t kPowerOnSteps = 50;  // > 40 ms after the supply (15 ms at 4.5
 const uint8_t kBoot[] PROGMEM = {3, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 3, 3, 2, 2, 8, 0, 0xC, 0, 6};
 constexpr uint8_t kBootSteps = kPowerOnSteps + sizeof kBoot;
 
-const char kModeWords[] PROGMEM = "MAN\0AUTO";
+const char kModeWords[] PROGMEM = "MAN \0AUTO ";
 
 struct Panel {
     // What the LCD is sent, in order, once after each print (a byte a step): set DDRAM address 0, line
@@ -63,8 +63,7 @@ bool automatic() { return uint8_t(control_params().get(ParamId::mode)) != 0; }  
 // "err N" (or "saved": 0) on line 2 in place of the value, for a while
 void show_note(Panel& p, uint8_t err) {
     p.note = err;
-    p.note_left = kNoteRefreshes;
-    p.field = 0;
+    p.note_left = kNoteRefreshes;  // (printed from field 0 on: act's caller, panel_saved)
 }
 
 const int16_t kSteps[] PROGMEM = {1, 10, 100, 1000};
@@ -131,7 +130,6 @@ void print_field(Panel& p, uint8_t h) {
             line_c('V');
         } else {
             line_P(word_at(kModeWords, automatic()));  // the mode in force (the step's lags up to T_v)
-            line_c(' ');
             line_c(char(pgm_read_byte(PSTR("v ^") + uint8_t(smp.sat + 1))));  // the saturation -1..1
         }
     } else if (!h) {
@@ -199,4 +197,7 @@ __attribute__((noinline)) void panel_service() {  // one symbol: bench_firmware 
     }
 }
 
-void panel_saved(uint8_t err) { show_note(g_p, err); }
+void panel_saved(uint8_t err) {
+    show_note(g_p, err);
+    g_p.field = 0;
+}
