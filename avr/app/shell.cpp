@@ -386,7 +386,9 @@ void shell_init() {
     line_end();  // queued; it goes out once interrupts are on
 }
 
-__attribute__((noinline)) void shell_service() {
+// Inlined into main (its one caller): 22 B smaller with the panel, 6 B without (measured; it was kept
+// out when main's register pressure spilled it).
+void shell_service() {
     Shell& sh = g_shell;
     // the step control_service() just made (it runs first in the main loop), as a data line if due
     if (control_take_sample(sh.last) && sh.log_left && !--sh.log_left) {
