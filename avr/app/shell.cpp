@@ -277,7 +277,8 @@ void replace(bool load) {
 }
 
 void run(Shell& sh, char* s) {
-    char* w[4] = {};
+    char* w[4];
+    w[1] = w[2] = nullptr;  // the arguments not given (w[0] is read only when n > 0, w[3] never)
     const uint8_t n = split(s, w);
     if (!n) return;  // an empty line gets no reply
     char* const word = w[0];
