@@ -342,7 +342,7 @@ __attribute__((noinline)) void receive(Shell& sh) {
     char c;
     while (!sh.line_ready && uart_get(c)) {
         if (c == '\n' || c == '\r') {
-            if (!len && !fault) continue;  // an empty line (also the LF of CR LF) is ignored
+            if (!(len | fault)) continue;  // an empty line (also the LF of CR LF) is ignored
             sh.line_ready = true;
             c = 0;  // stored below as the line's NUL (len then counts it: reset with the line)
         } else if (c == kUartLost) {
