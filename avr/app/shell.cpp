@@ -58,8 +58,9 @@ const char kIdent[] PROGMEM = " " PSCONTROL_IDENT;  // `version` and the greetin
 enum Cmd : uint8_t { c_get, c_set, c_mode, c_status, c_save, c_load, c_defaults, c_events, c_log, c_version,
                      c_boot, c_none };
 const char kCommands[] PROGMEM = "get\0set\0mode\0status\0save\0load\0defaults\0events\0log\0version\0boot";
-// Arguments each command takes: least << 4 | most.
-const uint8_t kArgs[c_none] PROGMEM = {0x01, 0x22, 0x11, 0, 0, 0, 0, 0, 0x12, 0, 0};
+// Arguments each command takes: least << 4 | most (c_none: any, so that it is answered "unknown
+// command" after the same test: no test for c_none first).
+const uint8_t kArgs[c_none + 1] PROGMEM = {0x01, 0x22, 0x11, 0, 0, 0, 0, 0, 0x12, 0, 0, 0x0F};
 
 void ok() { line_P(PSTR("ok")); }
 
@@ -285,7 +286,7 @@ void run(Shell& sh, char* s) {
     char* a = w[1];
     char* const b = w[2];
     const uint8_t cmd = find_word(word, kCommands, c_none);
-    if (cmd != c_none) {
+    {
         // kArgs' nibbles swapped (one instruction; avr-gcc shifts an int 4 times in a loop for >> 4)
         const uint8_t args = pgm_read_byte(&kArgs[cmd]), least = uint8_t(__builtin_avr_swap(args) & 0x0F);
         const uint8_t most = uint8_t(args & 0x0F), given = uint8_t(n - 1);
