@@ -40,7 +40,7 @@ struct Shell {
     uint8_t line_err;  // Err of the line being received (the first fault; a lost byte wins), 0: none
     bool line_ready;   // a whole line waits in `in` for room to answer
     Job job;
-    uint8_t job_n;     // j_get: parameters done; j_status: pieces done; j_count: entries counted
+    uint8_t job_n;     // j_get: parameters done; j_status: pieces done; j_count: entries counted (0: none)
     uint16_t log_every;    // `log every N` (0: off)
     uint16_t log_left;     // steps to the next data line, counted down (0: off: one test for both)
     uint16_t log_dropped;  // data lines not sent
@@ -186,8 +186,10 @@ void event_line(const Event& e) {
     line_end();
 }
 
-void start_job(Shell& sh, Job j) {
-    sh.job = j;
+// job_n is 0 at the start: it is reset as each job ends (2 places, not the 4 that start one)
+void start_job(Shell& sh, Job j) { sh.job = j; }
+void end_job(Shell& sh) {
+    sh.job = j_none;
     sh.job_n = 0;
 }
 
@@ -225,12 +227,11 @@ void job_step(Shell& sh) {
         default:  // j_list
             if (uart_tx_free() < 32) return;
             if (events_list_next(e)) return event_line(e);
-            sh.job = j_none;
-            return;
+            return end_job(sh);
     }
     if (uint8_t(n + 1) == pieces) {  // the last piece ends the line
         line_end();
-        sh.job = j_none;
+        end_job(sh);
     }
 }
 
