@@ -40,7 +40,7 @@ struct Shell {
     uint8_t line_err;  // Err of the line being received (the first fault; a lost byte wins), 0: none
     bool line_ready;   // a whole line waits in `in` for room to answer
     Job job;
-    uint8_t job_n;     // j_get: parameters done; j_status: pieces done; j_count: entries counted
+    uint8_t job_n;     // j_get: parameters done; j_status: pieces done; j_count: entries counted (0: none)
     uint16_t log_every;    // `log every N` (0: off)
     uint16_t log_left;     // steps to the next data line, counted down (0: off: one test for both)
     uint16_t log_dropped;  // data lines not sent
@@ -58,8 +58,9 @@ const char kIdent[] PROGMEM = " " PSCONTROL_IDENT;  // `version` and the greetin
 enum Cmd : uint8_t { c_get, c_set, c_mode, c_status, c_save, c_load, c_defaults, c_events, c_log, c_version,
                      c_boot, c_none };
 const char kCommands[] PROGMEM = "get\0set\0mode\0status\0save\0load\0defaults\0events\0log\0version\0boot";
-// Arguments each command takes: least << 4 | most.
-const uint8_t kArgs[c_none] PROGMEM = {0x01, 0x22, 0x11, 0, 0, 0, 0, 0, 0x12, 0, 0};
+// Arguments each command takes: least << 4 | most (c_none: any, so that it is answered "unknown
+// command" after the same test: no test for c_none first).
+const uint8_t kArgs[c_none + 1] PROGMEM = {0x01, 0x22, 0x11, 0, 0, 0, 0, 0, 0x12, 0, 0, 0x0F};
 
 void ok() { line_P(PSTR("ok")); }
 
@@ -185,14 +186,16 @@ void event_line(const Event& e) {
     line_end();
 }
 
-void start_job(Shell& sh, Job j) {
-    sh.job = j;
+// job_n is 0 at the start: it is reset as each job ends (2 places, not the 4 that start one)
+void start_job(Shell& sh, Job j) { sh.job = j; }
+void end_job(Shell& sh) {
+    sh.job = j_none;
     sh.job_n = 0;
 }
 
-// The event log read from its oldest entry again, for counting and then for listing. (Not inlined: one
-// copy for the two.)
-__attribute__((noinline)) void list_from_start(Shell& sh, Job j) {
+// The event log read from its oldest entry again, for counting and then for listing. (Inlined in both:
+// 10 B smaller than one out-of-line copy, measured.)
+void list_from_start(Shell& sh, Job j) {
     events_list_begin();
     start_job(sh, j);
 }
@@ -224,12 +227,11 @@ void job_step(Shell& sh) {
         default:  // j_list
             if (uart_tx_free() < 32) return;
             if (events_list_next(e)) return event_line(e);
-            sh.job = j_none;
-            return;
+            return end_job(sh);
     }
     if (uint8_t(n + 1) == pieces) {  // the last piece ends the line
         line_end();
-        sh.job = j_none;
+        end_job(sh);
     }
 }
 
@@ -277,14 +279,15 @@ void replace(bool load) {
 }
 
 void run(Shell& sh, char* s) {
-    char* w[4] = {};
+    char* w[4];
+    w[1] = w[2] = nullptr;  // the arguments not given (w[0] is read only when n > 0, w[3] never)
     const uint8_t n = split(s, w);
     if (!n) return;  // an empty line gets no reply
     char* const word = w[0];
     char* a = w[1];
     char* const b = w[2];
     const uint8_t cmd = find_word(word, kCommands, c_none);
-    if (cmd != c_none) {
+    {
         // kArgs' nibbles swapped (one instruction; avr-gcc shifts an int 4 times in a loop for >> 4)
         const uint8_t args = pgm_read_byte(&kArgs[cmd]), least = uint8_t(__builtin_avr_swap(args) & 0x0F);
         const uint8_t most = uint8_t(args & 0x0F), given = uint8_t(n - 1);
@@ -341,7 +344,7 @@ __attribute__((noinline)) void receive(Shell& sh) {
     char c;
     while (!sh.line_ready && uart_get(c)) {
         if (c == '\n' || c == '\r') {
-            if (!len && !fault) continue;  // an empty line (also the LF of CR LF) is ignored
+            if (!(len | fault)) continue;  // an empty line (also the LF of CR LF) is ignored
             sh.line_ready = true;
             c = 0;  // stored below as the line's NUL (len then counts it: reset with the line)
         } else if (c == kUartLost) {
@@ -386,7 +389,9 @@ void shell_init() {
     line_end();  // queued; it goes out once interrupts are on
 }
 
-__attribute__((noinline)) void shell_service() {
+// Inlined into main (its one caller): 22 B smaller with the panel, 6 B without (measured; it was kept
+// out when main's register pressure spilled it).
+void shell_service() {
     Shell& sh = g_shell;
     // the step control_service() just made (it runs first in the main loop), as a data line if due
     if (control_take_sample(sh.last) && sh.log_left && !--sh.log_left) {
