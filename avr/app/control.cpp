@@ -115,8 +115,16 @@ Status control_set(ParamId id, int32_t raw) {
         }
     }
     apply(c);
-    if (id == ParamId::mode) event(raw ? EventKind::mode_auto : EventKind::mode_manual);
-    else event(EventKind::param_changed, uint8_t(id));
+    // the mode's event from the set's byte (0..1, range-checked by both callers), not from raw: raw is
+    // then dead after the set, and the function saves fewer registers
+    static_assert(uint8_t(EventKind::mode_manual) == uint8_t(EventKind::mode_auto) + 1, "6 - mode");
+    EventKind k = EventKind::param_changed;
+    uint8_t arg = uint8_t(id);
+    if (id == ParamId::mode) {
+        k = EventKind(uint8_t(EventKind::mode_manual) - uint8_t(c.params.get(ParamId::mode)));
+        arg = 0;
+    }
+    event(k, arg);
     return Status::ok;
 }
 
