@@ -12,22 +12,36 @@ uint8_t g_flags __attribute__((section(".noinit")));
 EventKind g_kind __attribute__((section(".noinit")));
 
 // A reset we asked for is no fault; of the MCUSR flags the datasheet's order (power-on sets them all).
-// Lowest priority first, each later flag overriding: SBRC/LDI pairs, no branches.
+// Lowest priority first, each later flag overriding: SBRC/LDI pairs, no branches (in assembler: the
+// compiler branches around the first pair, 4 B more).
 EventKind decode(uint8_t f) {
-    EventKind k = EventKind::none;
-    if (f & 0x08) k = EventKind::reset_watchdog;
-    if (f & 0x02) k = EventKind::reset_external;
-    if (f & 0x04) k = EventKind::reset_brown_out;
-    if (f & 0x01) k = EventKind::reset_power_on;
-    if (f & BOOT_REQUESTED) k = EventKind::bootloader;
-    return k;
+    uint8_t k;
+    asm("ldi  %[k], %[none]\n\t"
+        "sbrc %[f], 3\n\t"
+        "ldi  %[k], %[wdt]\n\t"
+        "sbrc %[f], 1\n\t"
+        "ldi  %[k], %[ext]\n\t"
+        "sbrc %[f], 2\n\t"
+        "ldi  %[k], %[bor]\n\t"
+        "sbrc %[f], 0\n\t"
+        "ldi  %[k], %[por]\n\t"
+        "sbrc %[f], %[boot]\n\t"
+        "ldi  %[k], %[bl]"
+        : [k] "=&d"(k)
+        : [f] "r"(f), [none] "n"(uint8_t(EventKind::none)), [wdt] "n"(uint8_t(EventKind::reset_watchdog)),
+          [ext] "n"(uint8_t(EventKind::reset_external)), [bor] "n"(uint8_t(EventKind::reset_brown_out)),
+          [por] "n"(uint8_t(EventKind::reset_power_on)), [boot] "n"(__builtin_ctz(BOOT_REQUESTED)),
+          [bl] "n"(uint8_t(EventKind::bootloader)));
+    return EventKind(k);
 }
+static_assert((BOOT_REQUESTED & (BOOT_REQUESTED - 1)) == 0, "one bit");
 }  // namespace
 
 extern "C" void read_reset_cause() __attribute__((naked, used, section(".init3")));
 extern "C" void read_reset_cause() {
     // MCUSR is never 0 after a hardware reset unless the bootloader cleared it (then GPIOR0 holds the flags)
-    const uint8_t f = MCUSR ? MCUSR : GPIOR0;
+    uint8_t f = MCUSR;  // read once (a volatile register)
+    if (!f) f = GPIOR0;
     MCUSR = 0;
     GPIOR0 = 0;  // from here on it holds the application's flags (drivers/flags.hpp)
     watchdog_set(kWatchdogOff);
