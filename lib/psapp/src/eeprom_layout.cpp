@@ -86,19 +86,42 @@ int8_t newest_slot(RecordStatus a, uint16_t seq_a, RecordStatus b, uint16_t seq_
 }
 
 namespace {
+#if defined(__AVR__)
+// The copy loop in assembler: two pointer registers walk both sides (the compiler, short of pointer
+// registers where encode_event is inlined, shuffles one pointer through X with MOVWs: 8 B more)
+#define PSC_COPY_CHECKED                        \
+    "1: ld __tmp_reg__, %a[from]+\n\t"          \
+    "st %a[to]+, __tmp_reg__\n\t"               \
+    "eor %[x], __tmp_reg__\n\t"                 \
+    "dec %[n]\n\t"                              \
+    "brne 1b"
+#define PSC_COPY_OPERANDS [to] "+e"(to), [from] "+e"(from), [x] "+r"(x), [n] "+r"(n)
+#endif
+
 // Copies the 7 bytes before an entry's check byte and returns the check they give (one loop for both)
 uint8_t copy_checked(uint8_t* to, const uint8_t* from) {
     uint8_t x = kEventCheck;
     uint8_t n = kEventEntrySize - 1;
-    asm("" : "+r"(n));  // a down counter, not an end pointer (smaller)
+#if defined(__AVR__)
+    asm volatile(PSC_COPY_CHECKED : PSC_COPY_OPERANDS : : "memory");
+#else
     do x ^= (*to++ = *from++);
     while (--n);
+#endif
     return x;
 }
 }  // namespace
 
 void encode_event(const Event& e, uint8_t out[kEventEntrySize]) {
+#if defined(__AVR__)
+    uint8_t* to = out;  // the check byte is stored through the pointer the copy leaves behind
+    const uint8_t* from = reinterpret_cast<const uint8_t*>(&e);
+    uint8_t x = kEventCheck;
+    uint8_t n = kEventEntrySize - 1;
+    asm volatile(PSC_COPY_CHECKED "\n\tst %a[to], %[x]" : PSC_COPY_OPERANDS : : "memory");
+#else
     out[kEventEntrySize - 1] = copy_checked(out, reinterpret_cast<const uint8_t*>(&e));
+#endif
 }
 
 // noinline: the firmware's boot scan and listing share one copy (smaller); `in` may be e's own bytes
