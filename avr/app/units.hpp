@@ -9,17 +9,15 @@
 // 16-bit remainder): the image links no 32-bit division routine (libgcc's take ~110 B). For parameter
 // changes only (16 steps).
 __attribute__((noinline)) constexpr uint16_t muldiv(uint16_t a, uint16_t b, uint16_t add, uint16_t d) {
-    const uint32_t n = uint32_t(a) * b + add;
-    uint16_t r = uint16_t(n >> 16), q = uint16_t(n);  // r < d, shifted up through q's bits
+    // the remainder (high half, < d) and the quotient bits (low half) shift as one 32-bit number: four
+    // shift instructions (as two 16-bit halves the compiler's took 22 B)
+    uint32_t n = uint32_t(a) * b + add;
+    const uint32_t d16 = uint32_t(d) << 16;
     for (uint8_t i = 0; i < 16; ++i) {
-        r = uint16_t(r << 1 | q >> 15);  // no carry out: r < d < 2^15
-        q = uint16_t(q << 1);
-        if (r >= d) {
-            r = uint16_t(r - d);
-            q |= 1;
-        }
+        n <<= 1;  // no carry out: the remainder < d < 2^15
+        if (uint16_t(n >> 16) >= d) n = (n - d16) | 1;
     }
-    return q;
+    return uint16_t(n);
 }
 
 // counts -> millivolts, (c * 5000 + 512) / 1024 for 0..4364 counts, by muldiv with the common factor 8
