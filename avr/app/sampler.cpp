@@ -23,10 +23,11 @@ volatile sampler_detail::Sampler& state() {
 
 // Called before interrupts are first enabled, and from the main loop with them on.
 void sampler_configure(uint16_t tv_ms, uint16_t delay_ms, bool read_pot) {
+    volatile sampler_detail::Sampler& s = state();
     const uint8_t sreg = SREG;
     cli();
-    g_s.tv_ms = tv_ms;
-    g_s.delay_ms = delay_ms;
+    s.tv_ms = tv_ms;
+    s.delay_ms = delay_ms;
     SREG = sreg;
     flags::put(flags::kReadPot, read_pot);
 }
