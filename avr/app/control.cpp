@@ -26,7 +26,7 @@ static_assert(delay_exact(), "the division-free delay equals the plain formula")
 // What a sample needs is worked out when the set changes, not every sample.
 struct Control {  // the small fields first: LDD/STD reach displacements up to 63
     int16_t w;          // the UART setpoint in counts
-    bool pot;           // the setpoint comes from the potentiometer
+    uint8_t pot;        // 1: the setpoint comes from the potentiometer (wsrc's byte: no bool to make)
     uint16_t tv_ms;
     uint16_t quiet_ms;  // since the last saturation event, counting up to kSatEventMs
     Sample last;        // flags::kStepFresh: not taken yet
@@ -71,7 +71,7 @@ void apply(Control& c) {
     c.tv_ms = tv;
     static_assert(uint8_t(SetpointSource::command) == 0 && uint8_t(SetpointSource::potentiometer) == 1,
                   "wsrc (0..1, range-checked before it gets here) is the flag");
-    c.pot = bool(uint8_t(p.get(ParamId::wsrc)) & 1);  // the byte as it is (no 16-bit compare)
+    c.pot = uint8_t(p.get(ParamId::wsrc)) & 1;  // the byte as it is (no 16-bit compare)
     sampler_configure(tv, delay_of(param16(p, ParamId::eps), tv), c.pot);
     c.w = mv_to_counts(param16(p, ParamId::w));
     const Mode mode = Mode(uint8_t(p.get(ParamId::mode)) & 1);  // 0..1 (range-checked): Mode's values
