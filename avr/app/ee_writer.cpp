@@ -61,7 +61,21 @@ uint8_t ee_read(uint16_t address, uint8_t* bytes, uint8_t n) {
     while (!ee_ready()) {
     }
     uint8_t all = 0xFF;
-    do all &= (*bytes++ = ee_get(address++));
-    while (--n);
+    // do all &= (*bytes++ = ee_get(address++)); while (--n);  in assembler: the compiler derives the
+    // address from `bytes` with MOVWs and a 16-bit subtraction (8 B more)
+    asm volatile(
+        "1: out %[earh], %B[a]\n\t"
+        "out %[earl], %A[a]\n\t"
+        "sbi %[eecr], %[eere]\n\t"
+        "in __tmp_reg__, %[eedr]\n\t"
+        "st %a[p]+, __tmp_reg__\n\t"
+        "and %[all], __tmp_reg__\n\t"
+        "adiw %[a], 1\n\t"
+        "dec %[n]\n\t"
+        "brne 1b"
+        : [a] "+w"(address), [p] "+e"(bytes), [all] "+r"(all), [n] "+r"(n)
+        : [earh] "n"(_SFR_IO_ADDR(EEARH)), [earl] "n"(_SFR_IO_ADDR(EEARL)), [eecr] "n"(_SFR_IO_ADDR(EECR)),
+          [eere] "n"(EERE), [eedr] "n"(_SFR_IO_ADDR(EEDR))
+        : "memory");
     return all;
 }
