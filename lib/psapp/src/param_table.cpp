@@ -72,15 +72,54 @@ uint8_t div10(uint32_t& u) {
     return r;
 }
 
-const char* word_at(const char* list, uint8_t i) {
+__attribute__((noinline)) const char* word_at(const char* list, uint8_t i) {  // (LTO would copy the asm)
+#if defined(__AVR__)
+    // In assembler: LPM Z+ walks the list (the compiler's copies the pointer at each byte: 4 B more).
+    // i < 128 (dec/brpl).
+    asm("rjmp 2f\n"
+        "1: lpm __tmp_reg__, Z+\n\t"
+        "tst __tmp_reg__\n\t"
+        "brne 1b\n"
+        "2: dec %[i]\n\t"
+        "brpl 1b"
+        : [p] "+z"(list), [i] "+r"(i)
+        : "m"(*(const char(*)[256])list));
+#else
     for (; i; --i)
         while (psc_flash_byte(list++)) {
         }
+#endif
     return list;
 }
 
 uint8_t find_word(const char* word, const char* list, uint8_t n) {
     uint8_t i = 0;
+#if defined(__AVR__)
+    // The loop below in assembler: LPM Z+ and LD X+ (the compiler's copies the pointers at each byte)
+    const char* w;
+    char c, t;
+    asm("1: cp %[i], %[n]\n\t"
+        "breq 9f\n\t"
+        "movw %A[w], %A[word]\n"
+        "2: lpm %[c], Z+\n\t"
+        "ld %[t], %a[w]+\n\t"
+        "cp %[c], %[t]\n\t"
+        "brne 3f\n\t"
+        "tst %[c]\n\t"
+        "brne 2b\n\t"
+        "rjmp 9f\n"  // both ended: found
+        "3: tst %[c]\n\t"
+        "breq 5f\n"  // this word ended first: the next one starts here
+        "4: lpm %[c], Z+\n\t"  // the rest of this word
+        "tst %[c]\n\t"
+        "brne 4b\n"
+        "5: inc %[i]\n\t"
+        "rjmp 1b\n"
+        "9:"
+        : [i] "+r"(i), [p] "+z"(list), [w] "=&x"(w), [c] "=&r"(c), [t] "=&r"(t)
+        : [word] "r"(word), [n] "r"(n)
+        : "memory");  // (memory operands would keep `word` in a saved pair)
+#else
     for (; i < n; ++i) {
         const char* w = word;
         char c;
@@ -88,6 +127,7 @@ uint8_t find_word(const char* word, const char* list, uint8_t n) {
         if (c == *w) break;  // both ended
         while (c) c = char(psc_flash_byte(list++));  // the rest of this word
     }
+#endif
     return i;
 }
 
@@ -215,8 +255,29 @@ uint8_t format_decimal(uint32_t u, uint8_t decimals, char* buf) {
 }
 
 void default_params(ParamSet& s) {
+#if defined(__AVR__)
+    // In assembler: each row's 16-bit def, zero-extended, by LPM Z+ and ST X+ (the compiler's: 46 B)
+    static_assert(offsetof(Row, def) == 2 && sizeof(Row) == 8 && sizeof s.v == 4 * kParamCount, "the offsets below");
+    const uint16_t* r = &kRows[0].def;
+    int32_t* v = s.v;
+    uint8_t n = kParamCount, t;
+    asm volatile(
+        "1: lpm %[t], Z+\n\t"
+        "st %a[v]+, %[t]\n\t"
+        "lpm %[t], Z\n\t"
+        "st %a[v]+, %[t]\n\t"
+        "st %a[v]+, __zero_reg__\n\t"
+        "st %a[v]+, __zero_reg__\n\t"
+        "adiw %[r], 7\n\t"  // the next row's def
+        "dec %[n]\n\t"
+        "brne 1b"
+        : [r] "+z"(r), [v] "+x"(v), [n] "+r"(n), [t] "=&r"(t)
+        :
+        : "memory");
+#else
     const Row* r = kRows;  // the rows walked in order: no row() call and index arithmetic a parameter
     for (int32_t& v : s.v) v = psc_flash_word(&(r++)->def);
+#endif
 }
 
 bool params_in_range(const ParamSet& s) {
