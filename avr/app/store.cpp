@@ -13,10 +13,17 @@ struct Store {
     uint16_t seq;
 } g_store;
 
+// The store reached through a pointer register: LDD/STD with a displacement (2 bytes), not LDS/STS (4)
+Store& store() {
+    Store* s = &g_store;
+    asm("" : "+b"(s));  // the compiler forgets that the address is a constant
+    return *s;
+}
+
 // Both slots' status and sequence numbers, each slot read into the record buffer (no ParamSet copy);
 // returns the newest record's sequence number (0 on an EEPROM without a valid record).
 uint16_t scan(StoreState& st) {
-    uint8_t* const r = g_store.record;
+    uint8_t* const r = store().record;
     int8_t newest = -1;
     uint16_t newest_seq = 0;
     for (uint8_t i = 0; i < 2; ++i) {
@@ -44,7 +51,7 @@ bool store_load(ParamSet& p, StoreState& st) {
 }
 
 bool store_save_begin(const ParamSet& p) {
-    Store& s = g_store;
+    Store& s = store();
     if (s.state != Save::idle) return false;
     StoreState st;
     s.seq = uint16_t(scan(st) + 1);
