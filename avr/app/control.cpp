@@ -151,7 +151,7 @@ __attribute__((noinline)) void control_service() {
     const int8_t sat = c.ctl.saturation();
     s.sat = sat;
     static_assert(uint8_t(Mode::manual) == 0 && uint8_t(Mode::automatic) == 1, "the mode byte is the flag");
-    s.automatic = bool(uint8_t(c.ctl.mode()) & 1);  // the byte as it is (no compare)
+    s.automatic = uint8_t(c.ctl.mode()) & 1;  // the byte as it is (no compare)
     // Saturation can come and go every sample in a badly tuned loop: log it at most every 10 s so the
     // EEPROM ring is not worn out (a cell lasts 100 000 writes).
     if (c.quiet_ms < kSatEventMs) c.quiet_ms = uint16_t(c.quiet_ms + c.tv_ms);  // T_v <= 10 s: no overflow

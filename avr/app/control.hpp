@@ -20,7 +20,7 @@ struct Sample {
     uint32_t n;       // sample index since boot
     int16_t w, y, u;  // setpoint, plant, output
     int8_t sat;       // output saturation: -1 low, 0 none, +1 high
-    bool automatic;   // mode
+    uint8_t automatic;  // mode: 1 automatic, 0 manual (the mode byte's bit: no bool made of it)
 };
 // True once per control step (a step not taken before the next one is replaced by it), with that step.
 bool control_take_sample(Sample& s);
