@@ -6,7 +6,7 @@ namespace pscontrol {
 void Controller::installed(Algorithm a) {
     terms_ = uint8_t(2 + ((0x14 >> uint8_t(a)) & 1));  // euler_pid (2), bilinear_pid (4): only they have b2 (check())
     alg_ = a;
-    synced_ = false;
+    synced_ = 0;
 }
 
 Status Controller::configure(Algorithm a, const ControllerParams& p) {
@@ -30,14 +30,14 @@ Status Controller::set_limits(int16_t lo, int16_t hi) {
     hi_x_ = int16_t(hi ^ kSignalMax);
     u_[0] = clamp32(u_[0], to_q16(lo), to_q16(hi));
     set_manual_output(manual_);
-    synced_ = false;
+    synced_ = 0;
     return Status::ok;
 }
 
 __attribute__((noinline, noclone)) void Controller::set_mode(Mode m) {
     if (m == mode_) return;
     if (m == Mode::manual) manual_ = round_q16(u_[0]);
-    synced_ = false;
+    synced_ = 0;
     mode_ = m;
 }
 
@@ -50,10 +50,10 @@ void Controller::reset(int16_t u0) {
     set_manual_output(u0);
     const Mode m = mode_;
     mode_ = Mode::manual;
-    synced_ = false;
+    synced_ = 0;
     update(0, 0);
     mode_ = m;
-    synced_ = bool(uint8_t(m) & 1);  // automatic (1): no transfer sample; manual mode keeps tracking
+    synced_ = uint8_t(m) & 1;  // automatic (1): no transfer sample; manual mode keeps tracking
 }
 
 // The kernel (coefficients.hpp): u(n) = a1 u(n-1) + a2 u(n-2) + b0 e(n) + b1 e(n-1) + b2 e(n-2), with
@@ -70,7 +70,7 @@ __attribute__((noinline, noclone)) int16_t Controller::update(int16_t w, int16_t
         if (mode_ == Mode::manual) v = to_q16(manual_);
         // automatic (1): runs from the next sample; manual mode tracks every sample. The mode byte as it is
         // (0 or 1: no compare)
-        synced_ = bool(uint8_t(mode_) & 1);
+        synced_ = uint8_t(mode_) & 1;
         u_[1] = v;
         e_[1] = e;
     } else {

@@ -71,7 +71,7 @@ private:
     int16_t manual_;
     Algorithm alg_;       // ps = 0
     Mode mode_;           // manual = 0
-    bool synced_;         // the law runs; false: track at the next sample (always false in manual mode)
+    uint8_t synced_;      // 1: the law runs; 0: track at the next sample (always 0 in manual mode; a byte: no bool made)
     int8_t sat_;
 };
 
