@@ -183,22 +183,23 @@ const char* parse_result_text(ParseResult r) { return word_at(kParseText, uint8_
 
 ParseResult parse_decimal(const char* text, uint8_t decimals, uint32_t& out) {
     uint32_t v = 0;
-    uint8_t ints = 0, fracs = 0;
-    bool dot = false;
+    uint8_t ints = 0;
+    int8_t fracs = -1;  // -1 before the point, then the fraction digits (no separate flag: one register)
     const uint8_t max_ints = uint8_t(10 - decimals);
     for (;;) {
         uint8_t d = 0;
         if (const char ch = *text) {
             ++text;
-            if (ch == '.' && !dot && ints) {
-                dot = true;
+            if (ch == '.' && fracs < 0 && ints) {
+                fracs = 0;
                 continue;
             }
             d = uint8_t(ch - '0');
-            if (d > 9 || (dot ? ++fracs > decimals : ++ints > max_ints)) return ParseResult::bad_number;
+            if (d > 9 || (fracs < 0 ? ++ints > max_ints : ++fracs > int8_t(decimals))) return ParseResult::bad_number;
         } else {  // the end: the missing fraction digits as zeros, through the same multiply
-            if (!ints || (dot && !fracs)) return ParseResult::bad_number;  // "", ".5", "1."
-            if (fracs++ >= decimals) break;
+            if (!ints || !fracs) return ParseResult::bad_number;  // "", ".5", "1."
+            if (fracs < 0) fracs = 0;
+            if (fracs++ >= int8_t(decimals)) break;
         }
         v = ten_times_plus(v, d);
     }
