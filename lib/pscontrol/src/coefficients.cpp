@@ -125,7 +125,9 @@ uint32_t times16(uint16_t k, uint32_t x) {
 }
 
 bool is_recursive(Algorithm a) { return a >= Algorithm::bilinear_pi; }
-bool has_derivative(Algorithm a) { return a == Algorithm::euler_pid || a == Algorithm::bilinear_pid; }
+// euler_pid (2), bilinear_pid (4): a bit of a mask, as Controller::installed() counts the terms
+bool has_derivative(Algorithm a) { return (0x14 >> uint8_t(a)) & 1; }
+static_assert(uint8_t(Algorithm::euler_pid) == 2 && uint8_t(Algorithm::bilinear_pid) == 4, "the mask 0x14");
 
 // Every law's coefficients are small-integer combinations, in two stages around the one rounding to
 // Q16: out_j = sum_i m[3 j + i] in_i. A table and one loop instead of five sets of 32-bit sums saves
