@@ -25,11 +25,11 @@ static_assert(board::kPwmTop == 1023 && board::kPwmPrescaler == 8, "Timer1: mode
 inline void drivers_setup() {
     using setup_detail::RegWrite;
     static const RegWrite kSetup[] PROGMEM = {
-        // UART (uart.hpp): U2X and the frame format before UBRR0L, since simavr 1.6 takes the baud
-        // timing at the UBRR0L write (the order is harmless on hardware); TXEN is never cleared again
+        // UART (uart.hpp): U2X before UBRR0L, since simavr 1.6 takes the baud timing at the UBRR0L
+        // write (the order is harmless on hardware); TXEN is never cleared again. The frame format 8N1
+        // (UCSR0C = 0x06) and UBRR0H = 0 are the reset values, which the bootloader leaves as they are
+        // (psboot.S): not written (4 B)
         {PSC_REG(UCSR0A), 1 << U2X0},
-        {PSC_REG(UCSR0C), (1 << UCSZ01) | (1 << UCSZ00)},
-        {PSC_REG(UBRR0H), 0},
         {PSC_REG(UBRR0L), 25},
         {PSC_REG(UCSR0B), (1 << RXEN0) | (1 << TXEN0) | (1 << RXCIE0)},
         // PWM (pwm.hpp): PB1 output, low (PORTB is 0 from reset) while OC1A is disconnected; mode 7, /8
