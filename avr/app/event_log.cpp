@@ -80,7 +80,7 @@ void events_service() {
 }
 
 void events_note_sample(uint32_t n) {
-    uint8_t* const s = reinterpret_cast<uint8_t*>(&g_log.next.sample);  // 24 bits are stored: 3 stores, not 4
+    uint8_t* const s = reinterpret_cast<uint8_t*>(&log_by_pointer().next.sample);  // 24 bits stored: 3 stores
     s[0] = uint8_t(n);
     s[1] = uint8_t(n >> 8);
     s[2] = uint8_t(n >> 16);
