@@ -26,7 +26,7 @@ static_assert(delay_exact(), "the division-free delay equals the plain formula")
 // What a sample needs is worked out when the set changes, not every sample.
 struct Control {  // the small fields first: LDD/STD reach displacements up to 63
     int16_t w;          // the UART setpoint in counts
-    bool pot;           // the setpoint comes from the potentiometer
+    uint8_t pot;        // 1: the setpoint comes from the potentiometer (wsrc's byte: no bool to make)
     uint16_t tv_ms;
     uint16_t quiet_ms;  // since the last saturation event, counting up to kSatEventMs
     Sample last;        // flags::kStepFresh: not taken yet
@@ -71,7 +71,7 @@ void apply(Control& c) {
     c.tv_ms = tv;
     static_assert(uint8_t(SetpointSource::command) == 0 && uint8_t(SetpointSource::potentiometer) == 1,
                   "wsrc (0..1, range-checked before it gets here) is the flag");
-    c.pot = bool(uint8_t(p.get(ParamId::wsrc)) & 1);  // the byte as it is (no 16-bit compare)
+    c.pot = uint8_t(p.get(ParamId::wsrc)) & 1;  // the byte as it is (no 16-bit compare)
     sampler_configure(tv, delay_of(param16(p, ParamId::eps), tv), c.pot);
     c.w = mv_to_counts(param16(p, ParamId::w));
     const Mode mode = Mode(uint8_t(p.get(ParamId::mode)) & 1);  // 0..1 (range-checked): Mode's values
@@ -115,8 +115,16 @@ Status control_set(ParamId id, int32_t raw) {
         }
     }
     apply(c);
-    if (id == ParamId::mode) event(raw ? EventKind::mode_auto : EventKind::mode_manual);
-    else event(EventKind::param_changed, uint8_t(id));
+    // the mode's event from the set's byte (0..1, range-checked by both callers), not from raw: raw is
+    // then dead after the set, and the function saves fewer registers
+    static_assert(uint8_t(EventKind::mode_manual) == uint8_t(EventKind::mode_auto) + 1, "6 - mode");
+    EventKind k = EventKind::param_changed;
+    uint8_t arg = uint8_t(id);
+    if (id == ParamId::mode) {
+        k = EventKind(uint8_t(EventKind::mode_manual) - uint8_t(c.params.get(ParamId::mode)));
+        arg = 0;
+    }
+    event(k, arg);
     return Status::ok;
 }
 
@@ -143,7 +151,7 @@ __attribute__((noinline)) void control_service() {
     const int8_t sat = c.ctl.saturation();
     s.sat = sat;
     static_assert(uint8_t(Mode::manual) == 0 && uint8_t(Mode::automatic) == 1, "the mode byte is the flag");
-    s.automatic = bool(uint8_t(c.ctl.mode()) & 1);  // the byte as it is (no compare)
+    s.automatic = uint8_t(c.ctl.mode()) & 1;  // the byte as it is (no compare)
     // Saturation can come and go every sample in a badly tuned loop: log it at most every 10 s so the
     // EEPROM ring is not worn out (a cell lasts 100 000 writes).
     if (c.quiet_ms < kSatEventMs) c.quiet_ms = uint16_t(c.quiet_ms + c.tv_ms);  // T_v <= 10 s: no overflow
