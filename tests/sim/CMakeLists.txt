@@ -12,7 +12,8 @@ target_compile_definitions(sim_tests PRIVATE PROBE_ELF="${FW_OUTPUT_DIR}/harness
                                              BOOT_HEX="${FW_OUTPUT_DIR}/psboot.hex"
                                              APP_HEX="${FW_OUTPUT_DIR}/pscontrol.hex"
                                              APP_TEST_HEX="${FW_OUTPUT_DIR}/pscontrol_test.hex"
-                                             FW_DIR="${FW_OUTPUT_DIR}")
+                                             FW_DIR="${FW_OUTPUT_DIR}"
+                                             PSC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")  # docs/panel.md, scenarios
 add_dependencies(sim_tests avr_images avr_app_images pssim_cli)
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 30)
 

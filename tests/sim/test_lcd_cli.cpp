@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -148,4 +149,23 @@ TEST(LcdCli, KeysOnATerminalNeedNoEnterAndItsModeIsRestored) {
     const std::string t = slurp(trace);
     EXPECT_NE(t.find("|keys=0010       |"), std::string::npos) << t;
     std::remove(trace.c_str());
+}
+
+// docs/panel.md shows what `pssim --lcd` prints for the panel's walk (simavr_harness/scenarios/panel-tour.txt)
+// on the image with the panel: every "t=..." line it quotes must be one pssim prints, so the page cannot
+// drift from the firmware. (The ATmega328P's image: the panel does not fit the ATmega88 yet.)
+TEST(LcdCli, PanelDocsQuoteWhatTheTourPrints) {
+    const std::string src = PSC_SOURCE_DIR;
+    const auto r = testsupport::run_command(std::string(PSSIM_BIN) + " --firmware " + FW_DIR +
+                                            "/pscontrol-atmega328p.elf --scenario " + src +
+                                            "/simavr_harness/scenarios/panel-tour.txt --lcd");
+    ASSERT_EQ(r.status, 0) << r.out;
+    std::vector<std::string> quoted;
+    for (const std::string& l : lines_of(slurp(src + "/docs/panel.md")))
+        if (l.rfind("    t=", 0) == 0) quoted.push_back(l.substr(4));
+    ASSERT_GE(quoted.size(), 4u) << "docs/panel.md quotes the tour's trace";
+    const std::vector<std::string> printed = lines_of(r.out);
+    for (const std::string& q : quoted)
+        EXPECT_NE(std::find(printed.begin(), printed.end(), q), printed.end()) << "docs/panel.md quotes '" << q
+                                                                              << "', pssim printed:\n" << r.out;
 }
