@@ -11,6 +11,7 @@ target_compile_definitions(sim_tests PRIVATE PROBE_ELF="${FW_OUTPUT_DIR}/harness
                                              BOOT_M168_HEX="${FW_OUTPUT_DIR}/psboot-atmega168.hex"
                                              BOOT_HEX="${FW_OUTPUT_DIR}/psboot.hex"
                                              APP_HEX="${FW_OUTPUT_DIR}/pscontrol.hex"
+                                             APP_M168_HEX="${FW_OUTPUT_DIR}/pscontrol-atmega168.hex"
                                              APP_TEST_HEX="${FW_OUTPUT_DIR}/pscontrol_test.hex"
                                              FW_DIR="${FW_OUTPUT_DIR}"
                                              PSC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")  # docs/panel.md, scenarios

@@ -9,11 +9,13 @@
 #   chatter-data  a data line every 50 ms, whatever was asked; no replies
 #   slow          every reply 0.3 s late (a busy line), so that a signal can land inside a sequence
 #   old           a firmware of protocol 1 (its `version` names no protocol)
+# LOG.sent: what it did, for a test to wait on: the n of every data line sent, every command answered.
 set -u
 behaviour=$1 log=$2
 : >"$log"
+: >"$log.sent"
 n=100 logging=0 lost_log_off=0 mode=auto m=0.000 pending=
-data_line() { echo "n:$n,w:1000,y:1000,m:1000,e:0,mode:1,sat:0"; }
+data_line() { echo "n:$n,w:1000,y:1000,m:1000,e:0,mode:1,sat:0"; echo "$n" >>"$log.sent"; }
 while :; do
     case $behaviour in
     chatter) echo "chatter $n"; n=$((n + 1)); sleep 0.05; continue ;;
@@ -51,4 +53,5 @@ while :; do
     "set "*) echo "ok ${line#set }" ;;
     *) echo "err 4" ;;  # unknown command
     esac
+    echo "$line" >>"$log.sent"
 done

@@ -65,6 +65,24 @@ start_fake() {  # a scripted board (tests/sim/fake_board.sh) on $work/fake, its 
     fake_pid=$!
     for _ in $(seq 50); do [ -e "$work/fake" ] && break; sleep 0.1; done
 }
+# wait_fake REGEX SECONDS: until the scripted board has got a command line matching REGEX (fails after SECONDS)
+wait_fake() {
+    local end=$(( SECONDS + $2 ))
+    until grep -Eq "$1" "$work/fake.log" 2>/dev/null; do
+        [ $SECONDS -lt $end ] || fail "the scripted board never got '$1' in $2 s: $(tr '\n' ' ' <"$work/fake.log")"
+        sleep 0.05
+    done
+}
+# answered_then COMMAND LINES SECONDS: until the scripted board has answered COMMAND and sent LINES data
+# lines after it (fails after SECONDS)
+answered_then() {
+    local end=$(( SECONDS + $3 ))
+    until awk -v c="$1" -v k="$2" '$0 == c { seen = 1; n = 0; next } seen && /^[0-9]+$/ { n++ } END { exit !(seen && n >= k) }' \
+        "$work/fake.log.sent" 2>/dev/null; do
+        [ $SECONDS -lt $end ] || fail "the scripted board never answered '$1' and sent $2 lines in $3 s: $(tr '\n' ' ' <"$work/fake.log")"
+        sleep 0.05
+    done
+}
 stop_fake() {
     if [ -n "$fake_pid" ]; then kill "$fake_pid" 2>/dev/null || true; wait "$fake_pid" 2>/dev/null || true; fi
     fake_pid=
@@ -243,9 +261,12 @@ restore)
     start_fake slow
     "$psctl" --port "$work/fake" step --from 0.5 --to 3 --settle 0.5 --duration 5 --csv "$work/s2.csv" >"$work/out.txt" 2>&1 &
     pid=$!
-    sleep 3.5
+    # the first Ctrl-C in the step's recording, once the step is answered and 10 lines (1.1 s of the 5 s)
+    # followed (not at a fixed time, which under load can fall in the settling, whose rows are dropped,
+    # or inside `set m 3.000`), the second while the restore waits for the slow reply to its `log off`
+    answered_then "set m 3.000" 10 30
     kill -INT "$pid"
-    sleep 0.4
+    wait_fake "^log off$" 15
     kill -INT "$pid" 2>/dev/null || true
     wait_for "$pid" 15 || fail "two Ctrl-C: still running 15 s later"
     rc=$waited
@@ -260,7 +281,7 @@ restore)
     printf 'algo = euler-pi\nkr = 2\nti = 0.4\ntd = 0.1\ntv = 0.05\neps = 0.5\nw = 1\nm = 1\nwsrc = pot\n' >"$work/p.txt"
     "$psctl" --port "$work/fake" params push "$work/p.txt" >"$work/out.txt" 2>&1 &
     pid=$!
-    sleep 1.6
+    wait_fake "^set kr 2.000$" 30  # half-way: once the push has set something (not at a fixed time)
     kill -INT "$pid"
     wait_for "$pid" 10 || fail "push: still running 10 s after Ctrl-C"
     rc=$waited

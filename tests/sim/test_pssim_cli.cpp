@@ -348,11 +348,17 @@ TEST(PssimCli, FusesOptionIsChecked) {
 
 namespace {
 // avrdude -U lfuse:r:-:h ... against psboot in pssim --pty; avrdude's stdout (the four values).
-std::string avrdude_fuses(const std::string& part, const std::string& pssim_args) {
+// wait_for: a line pssim -v must have printed before avrdude starts (the application's greeting: it
+// runs, and its sync detector sends avrdude's first sync to psboot; a fixed start would have to land in
+// psboot's 1 s of listening, which a loaded machine misses); empty: psboot listens without end.
+std::string avrdude_fuses(const std::string& part, const std::string& pssim_args, const std::string& wait_for = "") {
     const std::string link = tmp("fuseboard");
+    const std::string log = link + ".log";
     const std::string script =
-        std::string(PSSIM_BIN) + " " + pssim_args + " --pty " + link + " --duration 60 >/dev/null 2>&1 & sim=$!; "
-        "for i in $(seq 100); do [ -e " + link + " ] && break; sleep 0.1; done; "
+        std::string(PSSIM_BIN) + " " + pssim_args + " --pty " + link + " --duration 60 -v >" + log + " 2>&1 & sim=$!; "
+        "for i in $(seq 100); do [ -e " + link + " ] && break; sleep 0.1; done; " +
+        (wait_for.empty() ? std::string()
+                          : "for i in $(seq 300); do grep -qF '" + wait_for + "' " + log + " && break; sleep 0.1; done; ") +
         // avrdude never gives up on a dead pty (docs/simulation.md): under timeout
         "timeout 40 avrdude -c arduino -p " + part + " -P " + link +
         " -b 38400 -U lfuse:r:-:h -U hfuse:r:-:h -U efuse:r:-:h -U lock:r:-:h 2>/dev/null; rc=$?; "
@@ -360,14 +366,20 @@ std::string avrdude_fuses(const std::string& part, const std::string& pssim_args
     std::ofstream(link + ".sh") << script << "\n";
     const auto r = testsupport::run_command("bash " + link + ".sh", false);
     std::remove((link + ".sh").c_str());
-    return r.status == 0 ? r.out : "avrdude exit " + std::to_string(r.status) + ": " + r.out;
+    const std::string sim_log = slurp(log);
+    std::remove(log.c_str());
+    return r.status == 0 ? r.out : "avrdude exit " + std::to_string(r.status) + ": " + r.out + "\npssim:\n" + sim_log;
 }
 }  // namespace
 
 // Issue 12 item 10: fuse reads through psboot returned flash bytes 0..3 (0x0c 0x03 0x6b 0x94 with the
 // application loaded). The documented fuses (docs/bootloader.md), and --fuses, come back now.
 TEST(PssimCli, AvrdudeReadsTheDocumentedFusesThroughPsboot) {
-    EXPECT_EQ(avrdude_fuses("m168", std::string("--mcu atmega168 --bootloader ") + BOOT_M168_HEX), "0xe2\n0xdd\n0xfc\n0xef\n");
+    // with the ATmega168's application loaded (the default image is the ATmega88's, which an ATmega168
+    // does not run: psboot would answer only in its first second)
+    EXPECT_EQ(avrdude_fuses("m168", std::string("--mcu atmega168 --firmware ") + APP_M168_HEX + " --bootloader " + BOOT_M168_HEX,
+                            "ok pscontrol 0.2.0 p2 atmega168 ready"),
+              "0xe2\n0xdd\n0xfc\n0xef\n");
     EXPECT_EQ(avrdude_fuses("m88", std::string("--firmware none --mcu atmega88 --bootloader ") + BOOT_M88_HEX +
                                        " --fuses 62,DF,F9,3F"),
               "0x62\n0xdf\n0xf9\n0x3f\n");
