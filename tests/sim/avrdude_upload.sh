@@ -115,13 +115,21 @@ interrupted)
     start_sim none
     # killed once it is seen writing, a fifth of the image written (its progress bar: 10 of 50 '#'), not
     # at a fixed time: under load the sync alone can take seconds (avrdude retries it)
-    avrdude -c arduino -p "$part" -P "$link" -b 38400 -U flash:w:"$app":i >"$work/killed.log" 2>&1 &
-    dude_pid=$! end=$(( SECONDS + 60 ))  # avrdude never gives up on a dead pty: a deadline of its own
-    while kill -0 "$dude_pid" 2>/dev/null; do
-        if grep -q "Writing | ##########" "$work/killed.log" || [ $SECONDS -ge $end ]; then kill -KILL "$dude_pid" 2>/dev/null || true; break; fi
-        sleep 0.02
+    # An avrdude that gives up in its STK500 sync (under load its drain can miss psboot's late answers to
+    # the first syncs, which then misalign the next: "expects OK byte 0x10 but got 0x14", "initialization
+    # failed") is run again, as its user would; at most 3 times.
+    for attempt in 1 2 3; do
+        avrdude -c arduino -p "$part" -P "$link" -b 38400 -U flash:w:"$app":i >"$work/killed.log" 2>&1 &
+        dude_pid=$! end=$(( SECONDS + 60 ))  # avrdude never gives up on a dead pty: a deadline of its own
+        while kill -0 "$dude_pid" 2>/dev/null; do
+            if grep -q "Writing | ##########" "$work/killed.log" || [ $SECONDS -ge $end ]; then kill -KILL "$dude_pid" 2>/dev/null || true; break; fi
+            sleep 0.02
+        done
+        wait "$dude_pid" 2>/dev/null || true
+        grep -q "initialization failed" "$work/killed.log" && ! grep -q "Writing" "$work/killed.log" || break
+        echo "avrdude attempt $attempt: no sync"; grep -v TIOCMGET "$work/killed.log" | grep error
+        sleep 1
     done
-    wait "$dude_pid" 2>/dev/null || true
     grep -q "Writing | ##########" "$work/killed.log" || { echo "FAIL: avrdude was not writing when it was killed"; cat "$work/killed.log"; exit 1; }
     if grep -q "bytes of flash written" "$work/killed.log"; then echo "FAIL: the upload finished before the kill"; exit 1; fi
     sleep 3  # the bootloader's listening would have timed out by now
