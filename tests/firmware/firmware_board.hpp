@@ -38,6 +38,16 @@ struct FirmwareBoard {
         return wait_reply(timeout);
     }
     void run_until(double t) { board.sim().run_until(t); }
+    // The "ev ..." lines of an `events` listing, oldest first.
+    std::vector<std::string> event_lines() {
+        const size_t from = lines.size();
+        ask("events");
+        run_until(board.sim().time() + 0.5);
+        std::vector<std::string> out;
+        for (size_t i = from; i < lines.size(); ++i)
+            if (lines[i].rfind("ev ", 0) == 0) out.push_back(lines[i]);
+        return out;
+    }
 };
 
 // Issue 13's RAM budget, measured on the image in the simulated core: static RAM (.data + .bss + .noinit

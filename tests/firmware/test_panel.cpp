@@ -72,15 +72,6 @@ long volts_field(const std::string& s, char label) {
     if (s.size() < 7 || s[0] != label || s[6] != 'V' || s[2] != '.') return -1;
     return std::strtol(s.substr(1, 1).c_str(), nullptr, 10) * 1000 + std::strtol(s.substr(3, 3).c_str(), nullptr, 10);
 }
-std::vector<std::string> events_from(FirmwareBoard& f) {
-    const size_t from = f.lines.size();
-    f.ask("events");
-    f.run_until(f.board.sim().time() + 0.5);
-    std::vector<std::string> out;
-    for (size_t i = from; i < f.lines.size(); ++i)
-        if (f.lines[i].rfind("ev ", 0) == 0) out.push_back(f.lines[i]);
-    return out;
-}
 // "ev SEQ SAMPLE KIND ARG" with this kind and arg
 bool has_event(const std::vector<std::string>& ev, int kind, int arg) {
     for (const auto& l : ev) {
@@ -121,7 +112,7 @@ TEST(FirmwarePanel, DashboardShowsTheLoopWithinOneLsb) {
     }
     EXPECT_TRUE(p.board.lcd().faults().empty()) << p.board.lcd().faults().front();
     // no button pressed: the lines read high (the pull-ups), nothing acted: still the dashboard, no change
-    for (const auto& l : events_from(p)) EXPECT_EQ(std::stol(l.substr(l.rfind(' ') + 1)) & 0x80, 0) << l;
+    for (const auto& l : p.event_lines()) EXPECT_EQ(std::stol(l.substr(l.rfind(' ') + 1)) & 0x80, 0) << l;
     fwtest::expect_ram_budget(p.board, "panel, 5.5 s of fig12");  // the panel's RAM within the ATmega88's budget
 }
 
@@ -155,7 +146,7 @@ TEST(FirmwarePanel, ModeSwitchFromThePanelIsBumpless) {
     p.press(3);  // back to automatic
     p.run_for(0.3);
     EXPECT_EQ(p.ask("get mode"), "ok mode=auto");
-    const auto ev = events_from(p);
+    const auto ev = p.event_lines();
     EXPECT_TRUE(has_event(ev, 6, 0x80));      // mode-manual, source: panel
     EXPECT_TRUE(has_event(ev, 7, 0x80 | 8));  // param m, source: panel
     EXPECT_TRUE(has_event(ev, 5, 0x80));      // mode-auto, source: panel
@@ -187,7 +178,7 @@ TEST(FirmwarePanel, EditSaveAndPowerCycleRestore) {
     EXPECT_EQ(p.line(1), "saved           ");
     for (size_t i = from; i < p.lines.size(); ++i)  // answered on the LCD, not on the UART
         EXPECT_EQ(p.lines[i].find("saved"), std::string::npos) << p.lines[i];
-    const auto ev = events_from(p);
+    const auto ev = p.event_lines();
     EXPECT_TRUE(has_event(ev, 8, 0x80) || has_event(ev, 8, 0x81));  // saved, source: panel
     EXPECT_TRUE(has_event(ev, 7, 0x80 | 2));                         // param kr, source: panel
     p.board.power_cycle();
@@ -218,7 +209,7 @@ TEST(FirmwarePanel, RefusedValueStaysAndShowsErr) {
     p.press(2);  // no choice after auto
     EXPECT_EQ(p.line(1), "err 2           ");
     EXPECT_EQ(p.ask("get mode"), "ok mode=auto");
-    const auto ev = events_from(p);
+    const auto ev = p.event_lines();
     for (const auto& l : ev) EXPECT_EQ(l.find(" 7 135"), std::string::npos) << l;  // no param w event
 }
 

@@ -22,15 +22,6 @@ long missed_samples(const std::string& status) {
     s >> v[0] >> comma >> v[1] >> comma >> v[2] >> comma >> v[3] >> comma >> v[4];
     return s ? v[4] : -1;
 }
-std::vector<std::string> event_lines(FirmwareBoard& f) {
-    const size_t from = f.lines.size();
-    f.ask("events");
-    f.run_until(f.board.sim().time() + 0.5);
-    std::vector<std::string> out;
-    for (size_t i = from; i < f.lines.size(); ++i)
-        if (f.lines[i].rfind("ev ", 0) == 0) out.push_back(f.lines[i]);
-    return out;
-}
 }  // namespace
 
 TEST(FirmwareShell, EveryCommandAnswers) {
@@ -54,7 +45,7 @@ TEST(FirmwareShell, EveryCommandAnswers) {
     EXPECT_EQ(f.ask("log every 5"), "ok log every=5");
     EXPECT_EQ(f.ask("log on"), "ok log every=1");
     EXPECT_EQ(f.ask("log off"), "ok log every=0");
-    const auto ev = event_lines(f);
+    const auto ev = f.event_lines();
     ASSERT_FALSE(ev.empty());
     EXPECT_EQ(f.replies.back().substr(0, 10), "ok events=");
     EXPECT_EQ(f.replies.back(), "ok events=" + std::to_string(ev.size()));
@@ -268,7 +259,7 @@ TEST(FirmwareShell, EveryEventLineCarriesItsArgument) {
     EXPECT_EQ(f.ask("save", 1.0), "ok saved slot=1 seq=2");
     EXPECT_EQ(f.ask("set kr 2"), "ok kr=2.000");
     int saved0 = 0, saved1 = 0, param_kr = 0;
-    for (const auto& l : event_lines(f)) {
+    for (const auto& l : f.event_lines()) {
         std::istringstream s(l.substr(3));
         unsigned long seq, n, kind, arg;
         std::string rest;
