@@ -20,21 +20,15 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "probe_uart.hpp"
+
+using namespace probe;
+
 namespace {
 
 uint8_t g_mcusr __attribute__((section(".noinit")));
 volatile uint16_t g_ocr = 511;
-volatile char g_rx[64];
-volatile uint8_t g_rx_head = 0, g_rx_tail = 0;
 
-void put(char c) {
-    while (!(UCSR0A & (1 << UDRE0))) {
-    }
-    UDR0 = c;
-}
-void puts_(const char* s) {
-    while (*s) put(*s++);
-}
 void put_u(unsigned v) {
     char b[8];
     utoa(v, b, 10);
@@ -47,17 +41,6 @@ void put_hex(uint8_t v) {
 }
 void endl() { puts_("\r\n"); }
 
-bool get(char& c) {
-    bool got = false;
-    cli();
-    if (g_rx_tail != g_rx_head) {
-        c = g_rx[g_rx_tail];
-        g_rx_tail = uint8_t((g_rx_tail + 1) % sizeof g_rx);
-        got = true;
-    }
-    sei();
-    return got;
-}
 
 uint8_t deep(uint8_t n) {
     volatile uint8_t pad[14];
@@ -75,13 +58,6 @@ void pwm(uint8_t cs, uint16_t ocr) {
     TIMSK1 = 1 << TOIE1;
 }
 
-char* word(char*& p) {
-    while (*p == ' ') ++p;
-    char* w = p;
-    while (*p && *p != ' ') ++p;
-    if (*p) *p++ = 0;
-    return w;
-}
 
 void command(char* line) {
     char* p = line;
@@ -147,14 +123,6 @@ void command(char* line) {
 
 }  // namespace
 
-ISR(USART_RX_vect) {
-    const char c = UDR0;
-    const uint8_t next = uint8_t((g_rx_head + 1) % sizeof g_rx);
-    if (next != g_rx_tail) {
-        g_rx[g_rx_head] = c;
-        g_rx_head = next;
-    }
-}
 
 ISR(TIMER1_OVF_vect) {
     const uint16_t v = g_ocr;
@@ -166,12 +134,7 @@ int main() {
     g_mcusr = MCUSR;
     MCUSR = 0;
     wdt_disable();
-    // U2X and the frame format before UBRR: simavr 1.6 takes the baud timing at the UBRR0L write
-    UCSR0A = 1 << U2X0;
-    UCSR0C = (1 << UCSZ01) | (1 << UCSZ00);
-    UBRR0H = 0;
-    UBRR0L = 25;
-    UCSR0B = (1 << RXEN0) | (1 << TXEN0) | (1 << RXCIE0);
+    probe::uart_init();
     const uint8_t boots = uint8_t(eeprom_read_byte(reinterpret_cast<uint8_t*>(0)) + 1);
     eeprom_write_byte(reinterpret_cast<uint8_t*>(0), boots);
     sei();

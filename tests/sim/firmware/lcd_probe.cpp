@@ -20,35 +20,18 @@
 #include <string.h>
 #include <util/delay.h>
 
+#include "probe_uart.hpp"
+
 #include "../../../avr/board/board_map.hpp"
+
+using namespace probe;
 
 namespace {
 
 constexpr uint8_t kData = board::kLcdDataPortCMask, kRs = 1 << board::kLcdRsPortDBit, kE = 1 << board::kLcdEPortDBit;
-volatile char g_rx[64];
-volatile uint8_t g_rx_head = 0, g_rx_tail = 0;
 volatile uint8_t g_ms = 0;
 
-void put(char c) {
-    while (!(UCSR0A & (1 << UDRE0))) {
-    }
-    UDR0 = c;
-}
-void puts_(const char* s) {
-    while (*s) put(*s++);
-}
 
-bool get(char& c) {
-    bool got = false;
-    cli();
-    if (g_rx_tail != g_rx_head) {
-        c = g_rx[g_rx_tail];
-        g_rx_tail = uint8_t((g_rx_tail + 1) % sizeof g_rx);
-        got = true;
-    }
-    sei();
-    return got;
-}
 
 bool g_wait = true;  // false: no execution times waited ("fast")
 bool g_late = false; // true: data after E rises ("late")
@@ -115,13 +98,6 @@ void keys_text(uint8_t k, char* out) {  // "keys=" + S1..S4
     out[9] = 0;
 }
 
-char* word(char*& p) {
-    while (*p == ' ') ++p;
-    char* w = p;
-    while (*p && *p != ' ') ++p;
-    if (*p) *p++ = 0;
-    return w;
-}
 
 void command(char* line) {
     char* p = line;
@@ -171,22 +147,10 @@ void command(char* line) {
 
 }  // namespace
 
-ISR(USART_RX_vect) {
-    const char c = UDR0;
-    const uint8_t next = uint8_t((g_rx_head + 1) % sizeof g_rx);
-    if (next != g_rx_tail) {
-        g_rx[g_rx_head] = c;
-        g_rx_head = next;
-    }
-}
 ISR(TIMER0_COMPA_vect) { ++g_ms; }
 
 int main() {
-    UCSR0A = 1 << U2X0;  // before UBRR: simavr 1.6 takes the baud timing at the UBRR0L write
-    UCSR0C = (1 << UCSZ01) | (1 << UCSZ00);
-    UBRR0H = 0;
-    UBRR0L = 25;
-    UCSR0B = (1 << RXEN0) | (1 << TXEN0) | (1 << RXCIE0);
+    probe::uart_init();
     TCCR0A = 1 << WGM01;  // CTC, /64, 125 counts: 1 ms (the mode before OCR0A: simavr warns otherwise)
     TCCR0B = (1 << CS01) | (1 << CS00);
     OCR0A = 124;
