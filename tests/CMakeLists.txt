@@ -4,6 +4,7 @@ include(GoogleTest)
 # Host unit tests of lib/pscontrol, lib/psapp and the design library.
 add_executable(unit_tests
   unit/test_coefficients.cpp
+  unit/test_high_gain_clamp.cpp
   unit/test_design_tables.cpp
   unit/test_laws_vs_reference.cpp
   unit/test_anti_windup_bumpless.cpp

@@ -213,30 +213,23 @@ TEST(FirmwarePanel, RefusedValueStaysAndShowsErr) {
     for (const auto& l : ev) EXPECT_EQ(l.find(" 7 135"), std::string::npos) << l;  // no param w event
 }
 
-// The law's refusal, as the shell's: kr 30 is in the table's range but the law's fixed point does not
-// take it (err 22, gain too high). The largest kr the shell takes, found by bisection; PLUS from there
-// is refused by the panel with the shell's number, and the value stays.
+// The law's refusal, as the shell's: with K_R = 4 and T_v = 0.11 s, T_I = 8 ms is taken (the error
+// clamped to 512 counts), 7 ms is in the table's range but the law's fixed point does not take it
+// (K_I = 63: the clamp would have to be 256 counts, where K_R = 4 drives the output only 1024 counts;
+// err 22, gain too high; coefficients.hpp). MINUS from 8 ms is refused by the panel with the shell's
+// number, and the value stays.
 TEST(FirmwarePanel, LawRefusalShowsTheShellsErr) {
     Panel p;
-    EXPECT_EQ(p.ask("set kr 30"), "err 22");
-    auto text = [](long raw) {  // 29998 -> "29.998"
-        const std::string f = std::to_string(1000 + raw % 1000);
-        return std::to_string(raw / 1000) + "." + f.substr(1);
-    };
-    long ok = 1000, refused = 30000;  // raw thousandths
-    while (refused - ok > 1) {
-        const long mid = (ok + refused) / 2;
-        (p.ask("set kr " + text(mid)).rfind("ok", 0) == 0 ? ok : refused) = mid;
-    }
-    ASSERT_EQ(p.ask("set kr " + text(ok)), "ok kr=" + text(ok));
-    const std::string shown = text(ok) + std::string(16 - text(ok).size(), ' ');
-    p.menu(kKr);
+    ASSERT_EQ(p.ask("set kr 4"), "ok kr=4.000");
+    ASSERT_EQ(p.ask("set ti 0.008"), "ok ti=0.008");
+    const std::string shown = "0.008           ";
+    p.menu(kTi);
     EXPECT_EQ(p.line(1), shown);
-    const std::string why = p.ask("set kr " + text(refused));  // what the shell says to one more
+    const std::string why = p.ask("set ti 0.007");  // what the shell says to one less
     EXPECT_EQ(why.substr(0, 5), "err 2") << why;
-    p.press(2);  // PLUS: one raw unit more, refused by the law
+    p.press(1);  // MINUS: one raw unit less, refused by the law
     EXPECT_EQ(p.line(1), why + std::string(16 - why.size(), ' '));
-    EXPECT_EQ(p.ask("get kr"), "ok kr=" + text(ok));
+    EXPECT_EQ(p.ask("get ti"), "ok ti=0.008");
     p.run_for(1.2);
     EXPECT_EQ(p.line(1), shown);  // the message gone, the value as it was
 }

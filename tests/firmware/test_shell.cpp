@@ -64,7 +64,7 @@ TEST(FirmwareShell, BadInputGetsErrAndChangesNothing) {
         {"set kr 31", "err 2"},                // out of range
         {"set tv 0", "err 2"},
         {"set w 5.5", "err 2"},
-        {"set kr 30", "err 22"},               // 16 + gain too high for fixed point
+        {"set ti 0.001", "err 22"},            // 16 + gain too high for fixed point (K_I = 110)
         {"set nosuch 1", "err 5"},             // unknown parameter
         {"set kr", "err 6"},                   // missing argument
         {"set", "err 6"},

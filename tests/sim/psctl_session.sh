@@ -115,10 +115,10 @@ refusals)
     [ "$rc" -eq 2 ] || fail "out of range: exit status $rc"
     grep -q "range.txt:2: kr = 31: out of range (0.000 .. 30.000)" "$work/err.txt" || fail "message: $(cat "$work/err.txt")"
     # valid lines, but a combination the fixed-point law refuses (docs/protocol.md): restored
-    printf 'ti = 0.2\nkr = 30\n' >"$work/refused.txt"
+    printf 'kr = 1\nti = 0.001\n' >"$work/refused.txt"
     rc=0; ps params push "$work/refused.txt" 2>"$work/err.txt" || rc=$?
     [ "$rc" -eq 1 ] || fail "refused: exit status $rc"
-    grep -q "refused.txt:2: kr = 30.000: 'set kr 30.000': gain too high for fixed point" "$work/err.txt" ||
+    grep -q "refused.txt:2: ti = 0.001: 'set ti 0.001': gain too high for fixed point" "$work/err.txt" ||
         fail "message: $(cat "$work/err.txt")"
     ps params pull "$work/after.txt"
     diff <(values "$work/before.txt") <(values "$work/after.txt") || fail "the device changed"

@@ -14,8 +14,8 @@ using namespace pscontrol;
 
 namespace {
 
-// The stated worst case of design_*: 0.5 Q16 step from the final rounding + 2 Q24 half-steps.
-constexpr double kCoefficientBoundQ16 = 0.5 + 2.0 / 256.0;
+// The stated worst case of design_*: 0.5 Q16 step from the final rounding + 2 Q23 half-steps.
+constexpr double kCoefficientBoundQ16 = 0.5 + 2.0 / 128.0;
 
 
 void expect_within_pct(double actual, double expected, double pct, const char* what) {
@@ -142,10 +142,10 @@ TEST(IntegerDesign, RefusesGainsThatCouldOverflowAndKeepsTheOldSet) {
     EXPECT_EQ(ctl.configure({30000, 1, 0, 10000}), Status::gain_too_high);
     EXPECT_EQ(ctl.coefficients().kp, before.kp);
     EXPECT_EQ(ctl.coefficients().ki, before.ki);
-    // The largest K_R the PS accepts with a slow integral: the kernel's b0 = kp, b1 = ki - kp, and
-    // 1024 (|b0| + |b1|) + 2^26 <= 2^31 - 1, i.e. about 2 K_R <= 31.
-    EXPECT_EQ(ctl.configure({15000, 100000, 0, 1}), Status::ok);
-    EXPECT_EQ(ctl.configure({16000, 100000, 0, 1}), Status::gain_too_high);
+    // K_R = 1, T_v = 0.11 s, T_I = 1 ms: K_I = 110 is representable, but only with the error clamped to
+    // 256 counts, where K_R drives the output 256 counts: refused (test_high_gain_clamp.cpp)
+    EXPECT_EQ(ctl.configure({1000, 1, 0, 110}), Status::gain_too_high);
+    EXPECT_EQ(ctl.coefficients().kp, before.kp);
 }
 
 TEST(IntegerDesign, EveryLawRefusesATermTooLargeToRepresent) {

@@ -36,7 +36,9 @@ auto reference_for(const Ctl& ctl, Limits l) {
     else return make_ref(ctl.coefficients(), l);
 }
 
-int16_t clamp_error(int w, int y) { return int16_t(std::clamp(w - y, -1024, 1024)); }
+// The error the law runs on: w - y clamped to the law's error limit (1024 counts unless its gains needed
+// a smaller clamp, coefficients.hpp e_shift); the reference gets the same.
+int16_t clamp_error(int w, int y, int limit) { return int16_t(std::clamp(w - y, -limit, limit)); }
 
 struct Inputs {
     std::mt19937 rng;
@@ -54,8 +56,11 @@ struct Inputs {
 };
 
 template <class Ctl>
-ControllerParams random_valid_params(Ctl& ctl, std::mt19937& rng) {
-    std::uniform_int_distribution<int> kp(0, 12000), ts(1, 2000), ti(0, 20000), td(0, 3000);
+ControllerParams random_valid_params(Ctl& ctl, std::mt19937& rng, bool wide) {
+    // wide: up to the largest K_P (30), so that some sets run with a reduced error clamp (they saturate
+    // more often, so only some blocks use them)
+    std::uniform_int_distribution<int> kp(0, wide ? 30000 : 12000), ts(1, wide ? 5000 : 2000),
+        ti(0, wide ? 40000 : 20000), td(0, wide ? 5000 : 3000);
     for (;;) {
         ControllerParams p{uint16_t(kp(rng)), uint32_t(ti(rng)), uint32_t(td(rng)), uint16_t(ts(rng))};
         if (ctl.configure(p) == Status::ok) return p;
@@ -67,10 +72,12 @@ void run_random_steps(unsigned seed, int steps) {
     std::mt19937 rng(seed);
     Inputs in(seed + 1);
     double worst = 0;
-    int saturated = 0, inside = 0;
+    int saturated = 0, inside = 0, clamped_sets = 0;
     for (int block = 0; block < steps / 1000; ++block) {
         Ctl ctl;
-        random_valid_params(ctl, rng);
+        random_valid_params(ctl, rng, block % 4 == 3);
+        const int limit = ctl.error_limit();
+        clamped_sets += limit < 1024;
         std::uniform_int_distribution<int> lo_d(-1024, 0), span(0, 2048);
         const int16_t lo = int16_t(block % 2 ? 0 : lo_d(rng));
         const int16_t hi = int16_t(block % 2 ? 1024 : std::min(1024, lo + span(rng)));
@@ -83,11 +90,11 @@ void run_random_steps(unsigned seed, int steps) {
         in.next();
         // the first automatic sample is the bumpless transfer: both sides track
         EXPECT_EQ(ctl.update(int16_t(in.w), int16_t(in.y)), u0);
-        ref.track(u0, clamp_error(in.w, in.y));
+        ref.track(u0, clamp_error(in.w, in.y, limit));
         for (int i = 1; i < 1000; ++i) {
             in.next();
             const int16_t u = ctl.update(int16_t(in.w), int16_t(in.y));
-            const double r = ref.step(clamp_error(in.w, in.y));
+            const double r = ref.step(clamp_error(in.w, in.y, limit));
             const double err = std::fabs(u - r);
             worst = std::max(worst, err);
             ASSERT_LE(err, kOutputBound) << "block " << block << " step " << i << " int " << u << " ref " << r;
@@ -98,6 +105,7 @@ void run_random_steps(unsigned seed, int steps) {
     }
     EXPECT_GT(saturated, steps / 20);  // both regimes were exercised
     EXPECT_GT(inside, steps / 20);
+    EXPECT_GT(clamped_sets, 0);  // the reduced clamp was exercised
     ::testing::Test::RecordProperty("worst_output_error_counts", std::to_string(worst));
 }
 
@@ -123,12 +131,13 @@ void run_extremes(uint32_t ti, uint32_t td, uint16_t ts) {
     ctl.set_mode(Mode::automatic);
     auto ref = reference_for(ctl, Limits{-1024.0, 1024.0});
     ctl.update(1024, -1024);
-    ref.track(0, 1024);
+    const int limit = ctl.error_limit();
+    ref.track(0, limit);
     // full-scale error reversals every sample, then every 7 samples, then a constant full-scale error
     for (int i = 0; i < 3000; ++i) {
         int s = i < 1000 ? (i % 2 ? 1 : -1) : i < 2000 ? ((i / 7) % 2 ? 1 : -1) : 1;
         const int16_t u = ctl.update(int16_t(1024 * s), int16_t(-1024 * s));
-        const double r = ref.step(clamp_error(1024 * s, -1024 * s));
+        const double r = ref.step(clamp_error(1024 * s, -1024 * s, limit));
         ASSERT_LE(std::fabs(u - r), kOutputBound) << "kp=" << kp << " step " << i;
     }
 }

@@ -114,7 +114,7 @@ TEST(PsctlOfflineCli, EepromImageDecodesToTheParameterFile) {
     EXPECT_EQ(pscontrol::decode_record(image.data() + pscontrol::kSlotAddress[1], q, seq), pscontrol::RecordStatus::blank);
     EXPECT_EQ(image[pscontrol::kEventRingAddress], 0xFF);  // the event ring is not in the image
     // a set the firmware's fixed-point law refuses is not turned into an image
-    std::ofstream(params) << "kr = 30\nti = 0.2\n";
+    std::ofstream(params) << "kr = 1\nti = 0.001\n";
     const auto r = psctl("eeprom-image --params " + params + " --out " + hex, true);
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.out.find("the firmware would refuse this set: gain too high for fixed point"), std::string::npos) << r.out;

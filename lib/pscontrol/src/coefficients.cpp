@@ -15,14 +15,14 @@ namespace {
 // a first-order recursion (one past output of at most 2^26 in Q16), i.e. sum |b_i| <= kHeadroom.
 constexpr uint32_t kHeadroom = (uint32_t(kInt32Max) - uint32_t(kSignalMaxQ16)) / uint32_t(kSignalMax);
 
-// The three physical terms, each rounded once in 24..25 fraction bits and capped at kTermCap: a
-// term above the cap makes its coefficient exceed kHeadroom, and the cap keeps sums of three terms
-// inside int32.
-//   kp  = K_P                 in Q24
-//   ki2 = K_P T_s / (2 T_I)   in Q24   (Bengtsson's Ki'; the Euler/PS ki is 2 ki2)
-//   kd2 = 2 K_P T_D / T_s     in Q24   (Bengtsson's Kd'; the Euler kd is kd2 / 2), formed in Q25
+// The three physical terms, each rounded once in 23..24 fraction bits and capped at kTermCap (64.0): a
+// capped term is refused (design()), and the cap keeps sums of three terms inside int32. Q23, not Q24:
+// Bengtsson's heating plant needs K_D' = 2 K_P T_D / T_s = 59 (bilinear PID, T_s = 4.4 s).
+//   kp  = K_P                 in Q23   (at most 30: never capped)
+//   ki2 = K_P T_s / (2 T_I)   in Q23   (Bengtsson's Ki'; the Euler/PS ki is 2 ki2)
+//   kd2 = 2 K_P T_D / T_s     in Q23   (Bengtsson's Kd'; the Euler kd is kd2 / 2), formed in Q24
 constexpr uint32_t kTermCap = uint32_t(1) << 29;
-static_assert((uint64_t(kHeadroom) << 8) < uint64_t(kTermCap), "cap below headroom");
+static_assert(uint32_t(kKpMilliMax) * (uint64_t(1) << 23) / 1000 < kTermCap, "K_P is never capped");
 
 // a 2^shift / d, rounded half up, or kTermCap if larger; 0 for d = 0 (T_I = 0: no integral action). The
 // callers form a = kp_milli num and d = 1000 den (shared between terms: fewer multiplies), both below 2^32
@@ -145,7 +145,7 @@ const int8_t kMix[][9] PSC_FLASH = {
     {1, 0, 0, 0, 1, 0, 0, 0, 1},     // identity
 };
 
-// out = m in (out and in distinct), each out rounded from Q24 to Q16 (half up) if asked; returns
+// out = m in (out and in distinct), each out rounded from Q23 to Q16 (half up) if asked; returns
 // sum |out| (the headroom test's sum). The entries are -2 .. 2.
 uint32_t mix(uint8_t which, const int32_t* in, int32_t* out, bool to_q16) {
     const int8_t* m = kMix[which];
@@ -154,7 +154,7 @@ uint32_t mix(uint8_t which, const int32_t* in, int32_t* out, bool to_q16) {
         int32_t acc = 0;
         const int32_t* x = in;
         for (uint8_t i = 3; i; --i) acc += int16_t(int8_t(psc_flash_byte(m++))) * *x++;  // 16 x 32 bits
-        if (to_q16) acc = (acc + 128) >> 8;  // arithmetic shift: floor
+        if (to_q16) acc = (acc + 64) >> 7;  // arithmetic shift: floor
         *out++ = acc;
         sum += acc < 0 ? 0u - uint32_t(acc) : uint32_t(acc);
     }
@@ -168,17 +168,19 @@ Status check_safe(const Coefficients& c) {
     // a1, a2 in {-1, 0, 1} without (a1 != 0, a2 = 1): |a1| >= 2 would need both roots at +-1 (repeated),
     // |a2| >= 2 puts a root outside. Test Recursion.JuryRuleAgreesWithNumericRootsForEverySmallIntegerPair.
     if (uint8_t(c.a1 + 1) > 2 || uint8_t(c.a2 + 1) > 2 || (c.a2 == 1 && c.a1)) return Status::unstable_recursion;
-    // Headroom: |v| <= |a1| 2^26 + |a2| 2^26 + 1024 (|b0| + |b1| + |b2|), the past outputs being clamped to
-    // +-1024 counts. kHeadroom already holds one 2^26; a second past output takes 2^26 / 1024 = 1.0 in Q16.
-    // Each |b_i| <= kHeadroom before it is added, so the sum cannot wrap.
-    uint32_t w = c.a1 && c.a2 ? uint32_t(kQ16One) : 0;
+    // Headroom: |v| <= |a1| 2^26 + |a2| 2^26 + E (|b0| + |b1| + |b2|), the past outputs being clamped to
+    // +-1024 counts and the error to E = 1024 >> e_shift. kHeadroom already holds one 2^26; a second past
+    // output takes 2^26 / 1024 = 1.0 in Q16 at E = 1024. The room, at most kHeadroom << kEShiftMax < 2^26,
+    // keeps every partial sum of the test from wrapping.
+    if (c.e_shift > kEShiftMax) return Status::coefficients_invalid;
+    const uint32_t room = (kHeadroom - (c.a1 && c.a2 ? uint32_t(kQ16One) : 0)) << c.e_shift;
+    uint32_t w = 0;
     const int32_t* b = &c.b0;  // b0, b1, b2 in a row
     for (uint8_t i = 3; i; --i, ++b) {
-        const uint32_t m = *b < 0 ? 0u - uint32_t(*b) : uint32_t(*b);
-        if (m > kHeadroom) return Status::gain_too_high;
-        w += m;
+        w += *b < 0 ? 0u - uint32_t(*b) : uint32_t(*b);
+        if (w > room) return Status::gain_too_high;
     }
-    return w <= kHeadroom ? Status::ok : Status::gain_too_high;
+    return Status::ok;
 }
 
 }  // namespace
@@ -197,26 +199,39 @@ Status design(Algorithm a, const ControllerParams& p, Coefficients& out) {
     const bool pid = has_derivative(a);
     int32_t t[3], q[3];
     const uint32_t kp_ts = times16(p.kp_milli, p.ts_ms), d_ts = times16(1000, p.ts_ms);
-    t[0] = term(kp_ts, d_ts, 24);                   // K_P = kp T_s / (1000 T_s), Q24 (shares Ki', Kd' products)
-    t[1] = term(kp_ts, times16(1000, p.ti_ms), 23);  // Ki' = kp T_s / (1000 T_I) / 2, Q24 (0 for T_I = 0)
-    const int32_t kd2 = term(times16(p.kp_milli, pid ? p.td_ms : 0), d_ts, 25);  // Kd' = 2 kp T_D / (1000 T_s)
-    // A capped term needs no test of its own: every law has a coefficient of at least that term's size
-    // (b0 holds K_P, K_I', K_D' with + signs, the Euler b1 and b2 hold kp and kd, and for the PS
-    // |b0| + |b1| >= ki), and the cap is above kHeadroom, so check() refuses the set; the sums of
-    // capped terms stay below 2^31.
+    t[0] = term(kp_ts, d_ts, 23);                   // K_P = kp T_s / (1000 T_s), Q23 (shares Ki', Kd' products)
+    t[1] = term(kp_ts, times16(1000, p.ti_ms), 22);  // Ki' = kp T_s / (1000 T_I) / 2, Q23 (0 for T_I = 0)
+    const int32_t kd2 = term(times16(p.kp_milli, pid ? p.td_ms : 0), d_ts, 24);  // Kd' = 2 kp T_D / (1000 T_s)
+    // A capped term is not the parameter's value: refused (K_P never reaches the cap).
+    if (uint32_t(t[1]) >= kTermCap || uint32_t(kd2) >= kTermCap) return Status::gain_too_high;
     //   ps, euler_*: kp = K_P, ki = K_P T_s / T_I = 2 Ki', kd = K_P T_D / T_s = Kd' / 2, each rounded
     //     once, then u(n) = u(n-1) + kp (e - e1) + kd (e - 2 e1 + e2) + ki e1 (PS: forward rectangle,
     //     eq. 4) or + ki e (Euler: backward, eq. 8/9 differenced): b0..b2 are exact sums of those.
-    //   bilinear_*: b0..b2 are the sums of eq. 20 / 21 in Q24, each rounded once.
-    // kd2 / 2 in Q24 rounds as kd2 in Q25 would: floor((x + 256) / 512) = floor((floor(x / 2) + 128) / 256).
-    // The sums are below 2^31 (terms capped, table entries <= 2 in magnitude, at most 4 per row), the
-    // shape's a1, a2 are stable (check_safe's Jury rule), so the headroom is all there is left to test:
-    // sum |b_i| <= kHeadroom with no u(n-2) term.
+    //   bilinear_*: b0..b2 are the sums of eq. 20 / 21 in Q23, each rounded once.
+    // kd2 / 2 in Q23 rounds as kd2 in Q24 would: floor((x + 128) / 256) = floor((floor(x / 2) + 64) / 128).
+    // The sums are below 2^31 (terms below the cap 2^29, table entries <= 2 in magnitude, at most 4 per
+    // row with opposite signs where two are 2), the shape's a1, a2 are stable (check_safe's Jury rule), so
+    // the headroom is all there is left to test.
     const bool recursive = is_recursive(a);
     t[2] = recursive ? kd2 : kd2 >> 1;
     mix(recursive ? uint8_t(a) : uint8_t(diagonal), t, q, true);
     Coefficients c;
-    if (mix(recursive ? uint8_t(identity) : uint8_t(a), q, &c.b0, false) > kHeadroom) return Status::gain_too_high;
+    const uint32_t sum = mix(recursive ? uint8_t(identity) : uint8_t(a), q, &c.b0, false);
+    // Gains too high for a full-range error (Bengtsson's heating plant needs K_P ~ 22..29): halve the
+    // error clamp until the worst case fits, as long as K_P at the clamp still drives the output two full
+    // ranges past a limit, K_P (1024 >> s) >= 2048, i.e. K_P >= 2^(s + 1), t[0] >= 2^(24 + s) in Q23.
+    // Beyond the clamp the law is then saturated either way; within it, it is exact. s <= 4 (kEShiftMax):
+    // K_P <= 30 < 2^5.
+    // (shifts by one bit: a variable 32-bit shift is a loop on the AVR)
+    uint8_t shift = 0;
+    uint32_t room = kHeadroom;
+    uint8_t kp_whole = uint8_t(uint32_t(t[0]) >> 24);  // floor(K_P / 2) (Q23), then floor(K_P / 2^(shift + 1))
+    while (sum > room) {
+        room <<= 1;
+        ++shift;
+        if (!(kp_whole >>= 1)) return Status::gain_too_high;
+    }
+    c.e_shift = shift;
     c.a1 = a != Algorithm::bilinear_pid;
     c.a2 = int8_t(1 - c.a1);
     out = c;

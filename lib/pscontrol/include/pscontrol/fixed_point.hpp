@@ -44,42 +44,43 @@ inline int16_t clamp_signal(int16_t v) {
     return v;
 }
 
-// The control error w - y, clamped to +-kSignalMax so that the headroom checks hold for any input. For
-// inputs within +-kSignalMax (the ADC's and the PWM's counts) that is clamp(w - y); beyond, the exact
-// difference is clamped (one clamp instead of three saves bytes on the AVR). int is 16 bits on the AVR:
-// a difference beyond int16 (operands of different signs, result of the subtrahend's sign) saturates.
-inline int16_t control_error(int16_t w, int16_t y) {
+// The control error w - y, clamped to +-limit (kSignalMax, or the smaller clamp a law with high gains
+// needs: coefficients.hpp, e_shift) so that the headroom checks hold for any input. For inputs within
+// +-kSignalMax (the ADC's and the PWM's counts) that is clamp(w - y); beyond, the exact difference is
+// clamped (one clamp instead of three saves bytes on the AVR). int is 16 bits on the AVR: a difference
+// beyond int16 (operands of different signs, result of the subtrahend's sign) saturates.
+// 0 <= limit <= kSignalMax.
+inline int16_t control_error(int16_t w, int16_t y, int16_t limit) {
 #if defined(__AVR__)
     // The same on the AVR's flags: V after the subtraction is the overflow, S (N xor V) the sign of the
-    // exact difference; 17 instructions where the compiler makes 27, and a few cycles fewer.
-    int16_t e = w;
-    uint8_t t;
-    asm("sub  %A[e], %A[y]\n\t"
+    // exact difference; 18 instructions where the compiler makes about 30.
+    int16_t e = w, lo;
+    asm("movw %A[lo], %A[lim]\n\t"  // lo = -limit
+        "com  %B[lo]\n\t"
+        "neg  %A[lo]\n\t"
+        "sbci %B[lo], 0xFF\n\t"
+        "sub  %A[e], %A[y]\n\t"
         "sbc  %B[e], %B[y]\n\t"
         "brvs 1f\n\t"  // beyond int16: saturate by the exact sign
-        "cpi  %A[e], lo8(%[max] + 1)\n\t"
-        "ldi  %[t], hi8(%[max] + 1)\n\t"
-        "cpc  %B[e], %[t]\n\t"
-        "brge 2f\n\t"
-        "cpi  %A[e], lo8(-%[max])\n\t"
-        "ldi  %[t], hi8(-%[max])\n\t"
-        "cpc  %B[e], %[t]\n\t"
-        "brlt 3f\n\t"
+        "cp   %A[lim], %A[e]\n\t"
+        "cpc  %B[lim], %B[e]\n\t"
+        "brlt 2f\n\t"  // limit < e
+        "cp   %A[e], %A[lo]\n\t"
+        "cpc  %B[e], %B[lo]\n\t"
+        "brlt 3f\n\t"  // e < -limit
         "rjmp 4f\n"
         "1:  brlt 3f\n"
-        "2:  ldi  %A[e], lo8(%[max])\n\t"
-        "ldi  %B[e], hi8(%[max])\n\t"
+        "2:  movw %A[e], %A[lim]\n\t"
         "rjmp 4f\n"
-        "3:  ldi  %A[e], lo8(-%[max])\n\t"
-        "ldi  %B[e], hi8(-%[max])\n"
+        "3:  movw %A[e], %A[lo]\n"
         "4:"
-        : [e] "+d"(e), [t] "=&d"(t)
-        : [y] "r"(y), [max] "n"(kSignalMax));
+        : [e] "+r"(e), [lo] "=&d"(lo)
+        : [y] "r"(y), [lim] "r"(limit));
     return e;
 #else
     const int16_t d = int16_t(uint16_t(w) - uint16_t(y));
-    if (((w ^ y) & (w ^ d)) < 0) return w < 0 ? int16_t(-kSignalMax) : kSignalMax;
-    return clamp_signal(d);
+    if (((w ^ y) & (w ^ d)) < 0) return w < 0 ? int16_t(-limit) : limit;
+    return d > limit ? limit : d < -limit ? int16_t(-limit) : d;
 #endif
 }
 
