@@ -3,6 +3,7 @@
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_library(psdesign STATIC
   src/closed_loop.cpp
+  src/heater_plant.cpp
   src/identify.cpp
   src/linear_plant.cpp
   src/rc_plant.cpp

@@ -32,7 +32,16 @@ Board::Board(const BoardOptions& o) : opt_(o), sim_(board::kCpuHz, resolve_mcu(o
         plant_->set_input(sim_.cycles_to_seconds(cycle), level ? kHigh : 0.0);
         if (recording_) edges_.push_back({cycle, level});
     });
-    adc_->set_source(board::kPlantAdcChannel, [this](double t) { return plant_->predict(t); });
+    adc_->set_source(board::kPlantAdcChannel, [this](double t) {
+        double v = plant_->predict(t);
+        if (noise_V_ > 0) {
+            // uniform in (-1, 1) from the 32-bit draw itself: mt19937's stream is fixed by the standard,
+            // the distributions' mapping is not
+            const double r = (double(noise_rng_()) + 0.5) / 4294967296.0;
+            v += noise_V_ * (2.0 * r - 1.0);
+        }
+        return v;
+    });
     adc_->on_sample([this](uint8_t ch, double t, uint16_t code) {
         if (recording_ && ch == board::kPlantAdcChannel) samples_.push_back({t, code});
     });
@@ -47,6 +56,17 @@ void Board::set_load(bool on, double ohms) {
     plant_->set_load(sim_.time(), on, ohms);
     load_on_ = on;
     if (recording_) loads_.push_back({sim_.time(), on, ohms});
+}
+
+void Board::perturb(double delta_V) {
+    if (!plant_->perturb(sim_.time(), delta_V)) throw InputError("this plant has no output step (perturb)");
+    if (recording_) perturbations_.push_back({sim_.time(), delta_V});
+}
+
+void Board::set_adc_noise(double lsb, uint32_t seed) {
+    if (!(lsb >= 0) || !std::isfinite(lsb)) throw InputError("--adc-noise: the noise must be a finite number >= 0 LSB");
+    noise_V_ = lsb * kHigh / 1024.0;
+    noise_rng_.seed(seed);
 }
 
 void Board::set_setpoint_voltage(double volts) { adc_->set_constant(board::kSetpointAdcChannel, volts); }
@@ -91,7 +111,7 @@ std::vector<TraceRow> Board::trace(double dt_s) const {
     auto plant = initial_plant_->clone();
     const double f = sim_.frequency();
     const double end = sim_.time();
-    size_t ie = 0, il = 0, is = 0, ir = 0;
+    size_t ie = 0, il = 0, ip = 0, is = 0, ir = 0;
     uint64_t rise = 0, prev_rise = 0, fall = 0, high = 0;
     bool level = false, load = false;
     uint16_t code = 0;
@@ -100,12 +120,17 @@ std::vector<TraceRow> Board::trace(double dt_s) const {
     for (long k = 0;; ++k) {
         const double t = k * dt_s;
         if (t > end + 1e-12) break;
-        // apply, in time order, every edge and load change up to t
+        // apply, in time order, every edge, load change and perturbation up to t (an edge at the same
+        // instant first: the live run applied events after running up to their time)
         while (true) {
             const double te = ie < edges_.size() ? edges_[ie].cycle / f : 1e300;
             const double tl = il < loads_.size() ? loads_[il].t : 1e300;
-            if (std::min(te, tl) > t) break;
-            if (te <= tl) {
+            const double tp = ip < perturbations_.size() ? perturbations_[ip].t : 1e300;
+            if (std::min({te, tl, tp}) > t) break;
+            if (tp < te && tp < tl) {
+                const Perturbation& p = perturbations_[ip++];
+                plant->perturb(p.t, p.delta_V);
+            } else if (te <= tl) {
                 const Edge& e = edges_[ie++];
                 plant->set_input(te, e.level ? kHigh : 0.0);
                 if (e.level) {

@@ -75,9 +75,49 @@ Scenario as_accepted(const Scenario& sc, const ReplyMatcher& m, RunResult& r) {
     return out;
 }
 
+bool is_disturbance(const Event& e) {
+    return e.kind == Event::Kind::load_on || e.kind == Event::Kind::load_off || e.kind == Event::Kind::perturb;
+}
+
+// Largest |y - w| from t0 until t_end, and the time from t0 until |y - w| stays within band (-1: never).
+void deviation(const std::vector<psdesign::Sample>& samples, double t0, double t_end, double w, double band_mV,
+               double& max_mV, double& recovery_s) {
+    max_mV = 0;
+    double last_outside = t0;
+    for (const auto& p : samples) {
+        if (p.t < t0 || p.t >= t_end) continue;
+        const double dev = std::fabs(p.y - w) * 1000.0;
+        max_mV = std::max(max_mV, dev);
+        if (dev > band_mV) last_outside = p.t;
+    }
+    recovery_s = (last_outside >= t_end - 0.0015) ? -1 : last_outside - t0;
+}
+
 }  // namespace
 
+double perturb_volts(const Event& e, const psdesign::Plant& plant) {
+    if (e.text != "C") return e.value;
+    const double scale = plant.volts_per_celsius();
+    if (!(scale > 0)) {
+        std::ostringstream amount;
+        amount << e.value;
+        throw InputError(e.where + ": 'perturb " + amount.str() + "C' needs a plant whose output is a temperature "
+                         "(--plant heater); give the step in volts of the output (e.g. perturb -0.5V)");
+    }
+    return e.value * scale;
+}
+
+void check_perturbations(const Scenario& sc, const psdesign::Plant& plant) {
+    for (const auto& e : sc.events) {
+        if (e.kind != Event::Kind::perturb) continue;
+        perturb_volts(e, plant);
+        if (!plant.clone()->perturb(0.0, 0.0))  // asked of a copy: the plant itself is left as it is
+            throw InputError(e.where + ": this plant has no output step ('perturb')");
+    }
+}
+
 RunResult run_scenario(Board& board, const Scenario& sc, double duration_s, double dt_s) {
+    check_perturbations(sc, board.plant());
     RunResult r;
     const bool fixed_duration = duration_s > 0;
     const double end = fixed_duration ? duration_s : sc.end_time();
@@ -110,6 +150,7 @@ RunResult run_scenario(Board& board, const Scenario& sc, double duration_s, doub
             case Event::Kind::adc: board.adc().set_constant(uint8_t(e.channel), e.value); break;
             case Event::Kind::button_press: board.set_button(e.channel, true); break;
             case Event::Kind::button_release: board.set_button(e.channel, false); break;
+            case Event::Kind::perturb: board.perturb(perturb_volts(e, board.plant())); break;
             case Event::Kind::power_cycle:
                 board.power_cycle();
                 matcher->pending.clear();
@@ -125,7 +166,10 @@ RunResult run_scenario(Board& board, const Scenario& sc, double duration_s, doub
     if (!r.avr_stopped && r.strict_failure.empty()) run_to(end);
     r.end_s = board.sim().time();
     matcher->active = false;  // the listener stays registered with the board's UART
-    compute_metrics(as_accepted(sc, *matcher, r), board.trace(dt_s), r);
+    Scenario accepted = as_accepted(sc, *matcher, r);
+    for (auto& e : accepted.events)  // the metrics see every step in volts
+        if (e.kind == Event::Kind::perturb) e.value = perturb_volts(e, board.plant()), e.text = "V";
+    compute_metrics(accepted, board.trace(dt_s), r);
     return r;
 }
 
@@ -138,7 +182,7 @@ void compute_metrics(const Scenario& sc, const std::vector<TraceRow>& trace, Run
     std::vector<double> bounds;
     for (const auto& e : sc.events) {
         double v;
-        if (setpoint_of(e, v) || e.kind == Event::Kind::load_on || e.kind == Event::Kind::load_off) bounds.push_back(e.t);
+        if (setpoint_of(e, v) || is_disturbance(e)) bounds.push_back(e.t);
     }
     auto next_bound = [&](double t) {
         for (double b : bounds)
@@ -160,28 +204,33 @@ void compute_metrics(const Scenario& sc, const std::vector<TraceRow>& trace, Run
         } else if (e.kind == Event::Kind::load_on || e.kind == Event::Kind::load_off) {
             LoadResult l{e.t, e.kind == Event::Kind::load_on, e.value, 0, 0, -1};
             l.band_mV = last_step > 0 ? 10.0 * last_step : 30.0;
-            const double t_end = next_bound(e.t);
-            double last_outside = e.t;
-            for (const auto& p : samples) {
-                if (p.t < e.t || p.t >= t_end) continue;
-                const double dev = std::fabs(p.y - w) * 1000.0;
-                l.max_deviation_mV = std::max(l.max_deviation_mV, dev);
-                if (dev > l.band_mV) last_outside = p.t;
-            }
-            l.recovery_s = (last_outside >= t_end - 0.0015) ? -1 : last_outside - e.t;
+            deviation(samples, e.t, next_bound(e.t), w, l.band_mV, l.max_deviation_mV, l.recovery_s);
             r.loads.push_back(l);
+        } else if (e.kind == Event::Kind::perturb) {
+            PerturbResult p{e.t, e.value, 0, last_step > 0 ? 10.0 * last_step : 30.0, -1};
+            deviation(samples, e.t, next_bound(e.t), w, p.band_mV, p.max_deviation_mV, p.recovery_s);
+            r.perturbations.push_back(p);
         }
     }
 }
 
-void write_csv(const std::string& path, const std::vector<TraceRow>& trace) {
+void write_csv(const std::string& path, const std::vector<TraceRow>& trace, double volts_per_celsius) {
     std::FILE* f = std::fopen(path.c_str(), "w");
     if (!f) throw InputError(path + ": cannot write the CSV file");
-    std::fprintf(f, "t_s,y_V,u_V,adc,load,w_V,m_V\n");
+    const bool celsius = volts_per_celsius > 0;  // new columns at the end: existing readers keep working
+    std::fputs(celsius ? "t_s,y_V,u_V,adc,load,w_V,m_V,y_C,w_C\n" : "t_s,y_V,u_V,adc,load,w_V,m_V\n", f);
+    auto value = [f](const char* fmt, double v, bool last) {
+        if (!std::isnan(v)) std::fprintf(f, fmt, v);
+        std::fputc(last ? '\n' : ',', f);
+    };
     for (const auto& r : trace) {
         std::fprintf(f, "%.6f,%.6f,%.6f,%u,%d,", r.t_s, r.y_V, r.u_V, r.adc, r.load ? 1 : 0);
-        if (std::isnan(r.w_V)) std::fputs(",", f); else std::fprintf(f, "%.4f,", r.w_V);
-        if (std::isnan(r.m_V)) std::fputs("\n", f); else std::fprintf(f, "%.4f\n", r.m_V);
+        value("%.4f", r.w_V, false);
+        value("%.4f", r.m_V, !celsius);
+        if (celsius) {
+            value("%.4f", r.y_V / volts_per_celsius, false);
+            value("%.3f", r.w_V / volts_per_celsius, true);
+        }
     }
     std::fclose(f);
 }
@@ -207,6 +256,14 @@ std::string metrics_table(const RunResult& r) {
             std::snprintf(buf, sizeof buf, "  %7.3f  %-10s  %9.1f mV  %5.1f mV  %7.3f s\n", l.t_s,
                           l.on ? (std::to_string(int(l.ohms)) + " ohm").c_str() : "off", l.max_deviation_mV, l.band_mV,
                           l.recovery_s);
+            o << buf;
+        }
+    }
+    if (!r.perturbations.empty()) {
+        o << "perturbations:\n    t [s]  step        max deviation  band     recovery\n";
+        for (const auto& p : r.perturbations) {
+            std::snprintf(buf, sizeof buf, "  %7.3f  %+7.3f V   %9.1f mV  %5.1f mV  %7.3f s\n", p.t_s, p.delta_V,
+                          p.max_deviation_mV, p.band_mV, p.recovery_s);
             o << buf;
         }
     }
@@ -239,6 +296,13 @@ std::string metrics_json(const RunResult& r, const std::string& scenario, const 
                               {"max_deviation_mV", l.max_deviation_mV},
                               {"band_mV", l.band_mV},
                               {"recovery_s", l.recovery_s}});
+    j["perturbations"] = nlohmann::ordered_json::array();
+    for (const auto& p : r.perturbations)
+        j["perturbations"].push_back({{"t_s", p.t_s},
+                                      {"delta_V", p.delta_V},
+                                      {"max_deviation_mV", p.max_deviation_mV},
+                                      {"band_mV", p.band_mV},
+                                      {"recovery_s", p.recovery_s}});
     Board& b = const_cast<Board&>(board);
     const StackReport st = b.sim().stack_report();
     j["stack"] = {{"bss_end", st.bss_end}, {"high_water", st.high_water}, {"free_bytes", st.free_bytes()},

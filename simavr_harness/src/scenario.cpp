@@ -134,6 +134,17 @@ Scenario parse_scenario_text(const std::string& text, const std::string& origin)
             sc.events.push_back(e);
             e.kind = Event::Kind::button_release;
             e.t += dur;
+        } else if (cmd == "perturb") {
+            // "-5C", "-0.5V" or "-5 C": the amount and its unit
+            need(1, 2);
+            std::string amount = args[0] + (args.size() > 1 ? args[1] : "");
+            const char unit = amount.empty() ? 0 : amount.back();
+            if (unit != 'C' && unit != 'V')
+                throw InputError(where + ": 'perturb' takes an output step with its unit, e.g. -5C or -0.5V");
+            amount.pop_back();
+            e.kind = Event::Kind::perturb;
+            e.value = parse_number(amount, where, "perturbation");
+            e.text = std::string(1, unit);
         } else if (cmd == "power-cycle") {
             need(0, 0);
             e.kind = Event::Kind::power_cycle;
@@ -145,7 +156,7 @@ Scenario parse_scenario_text(const std::string& text, const std::string& origin)
             e.kind = Event::Kind::end;
         } else {
             throw InputError(where + ": unknown command '" + cmd +
-                             "' (uart, load, adc, button, press, hold, power-cycle, reset, end)");
+                             "' (uart, load, adc, button, press, hold, perturb, power-cycle, reset, end)");
         }
         sc.events.push_back(e);
     }

@@ -111,6 +111,8 @@ struct Options {
     std::string firmware, bootloader, scenario = "fig12", eeprom, csv, json, vcd, plot, pty, plant = "rc", mcu, fuses;
     std::vector<std::string> sets;
     double duration = 0, speed = 1.0, dt = 0.001;  // duration 0: not given (the scenario's end / until killed)
+    double adc_noise = 0;  // LSB
+    uint32_t seed = 1;
     bool strict = false, bench = false, verbose = false;
     pssim_cli::LcdOptions lcd;
     std::string lcd_png_at;  // as given, checked by check_lcd_options
@@ -143,6 +145,7 @@ int run(const Options& o) {
     pssim::Scenario sc = pssim::is_preset(o.scenario) ? pssim::preset_scenario(o.scenario)
                                                       : pssim::parse_scenario_file(o.scenario);
     auto plant = make_plant(o.plant);  // checked before the board exists, so a bad spec costs nothing
+    pssim::check_perturbations(sc, *plant);
     std::vector<std::pair<std::string, std::string>> sets;
     std::set<std::string> names;
     for (const auto& s : o.sets) {
@@ -157,6 +160,7 @@ int run(const Options& o) {
 
     pssim::Board board(bo);
     board.use_plant(std::move(plant));
+    board.set_adc_noise(o.adc_noise, o.seed);
     pssim_cli::LcdOutputs lcd(board, o.lcd);
     if (o.verbose)
         board.uart().on_line([](double t, const std::string& line) {
@@ -187,7 +191,7 @@ int run(const Options& o) {
         }
         board.save_eeprom();
         lcd.finish();
-        if (!o.csv.empty()) pssim::write_csv(o.csv, board.trace(o.dt));
+        if (!o.csv.empty()) pssim::write_csv(o.csv, board.trace(o.dt), board.plant().volts_per_celsius());
         if (!o.vcd.empty()) board.write_vcd(o.vcd, o.dt);
         return board.sim().stopped() ? 1 : 0;
     }
@@ -199,7 +203,7 @@ int run(const Options& o) {
     board.save_eeprom();
     lcd.finish();
 
-    if (!o.csv.empty()) pssim::write_csv(o.csv, board.trace(o.dt));
+    if (!o.csv.empty()) pssim::write_csv(o.csv, board.trace(o.dt), board.plant().volts_per_celsius());
     if (!o.vcd.empty()) board.write_vcd(o.vcd, o.dt);
     if (!o.plot.empty()) pssim::write_plot(o.plot, board.trace(o.dt), "pssim " + o.scenario);
     if (!o.json.empty()) {
@@ -217,6 +221,7 @@ int run(const Options& o) {
         for (double total = wall; total < 0.5 || walls.size() < 5;) {
             pssim::Board b2(bo);
             b2.use_plant(make_plant(o.plant));
+            b2.set_adc_noise(o.adc_noise, o.seed);
             b2.start();
             const auto s0 = std::chrono::steady_clock::now();
             apply_settings(b2, sets);
@@ -278,14 +283,21 @@ int main(int argc, char** argv) {
     app.add_option("--duration", o.duration, "simulated seconds, run in full even past the scenario's end (default: the scenario's end)")
         ->check(finite_positive());
     app.add_option("--eeprom", o.eeprom, "EEPROM file: loaded at start, saved at power cycles and at the end");
-    app.add_option("--csv", o.csv, "trace: t_s,y_V,u_V,adc,load,w_V,m_V every --dt");
+    app.add_option("--csv", o.csv, "trace: t_s,y_V,u_V,adc,load,w_V,m_V every --dt (the heater adds y_C,w_C)");
     app.add_option("--json", o.json, "metrics as one JSON object");
     app.add_option("--vcd", o.vcd, "value change dump for GTKWave");
     app.add_option("--plot", o.plot, "PNG of w, y and u against time (gnuplot)");
     app.add_option("--pty", o.pty, "expose UART0 as a pseudo-terminal linked from PATH, run in real time; keys 1..4 press S1..S4");
     app.add_option("--speed", o.speed, "real-time factor with --pty")->capture_default_str()->check(finite_positive());
     app.add_option("--dt", o.dt, "trace step [s]")->capture_default_str()->check(finite_range(1e-5, 1.0));
-    app.add_option("--plant", o.plant, "rc | first:K,T | fopdt:K,L,T | second:K,wn,zeta")->capture_default_str();
+    app.add_option("--plant", o.plant,
+                   "rc | first:K,T | fopdt:K,L,T | second:K,wn,zeta | heater[:K=0.46,L=9,T=100,amb=25.7,start=amb]\n"
+                   "(heater: Bengtsson's heating plant, 0.1 V/C on ADC5, 4.6 C per pin volt, at rest at start C)")
+        ->capture_default_str();
+    app.add_option("--adc-noise", o.adc_noise,
+                   "uniform noise in +-LSB (5 V/1024) on the plant's voltage at each ADC5 conversion [0]")
+        ->check(finite_range(0, 1023));
+    app.add_option("--seed", o.seed, "the --adc-noise stream (same seed, same run)")->capture_default_str();
     app.add_option("--mcu", o.mcu, "atmega88 | atmega168 | atmega328p [from the ELF; atmega88 for HEX]");
     app.add_option("--fuses", o.fuses, "L,H,E,LOCK hex bytes software reads as fuses [the documented E2,DD,FC,EF]");
     app.add_flag("--strict", o.strict, "fail when the firmware uses Timer1 in a way simavr 1.6 emulates wrongly");
@@ -297,7 +309,9 @@ int main(int argc, char** argv) {
     app.add_option("--lcd-png-at", o.lcd_png_at, "simulated time T [s] of the --lcd-png picture");
     app.footer("Keys with --pty: typed on the terminal running pssim, 1 2 3 4 press the buttons S1 S2 S3 S4\n"
                "(MENU, MINUS, PLUS, OK) for 0.15 s each. Scenario lines press them too: '2.0 press S2 0.15',\n"
-               "'2.0 hold S3 1.2' (docs/simulation.md).");
+               "'2.0 hold S3 1.2' (docs/simulation.md).\n"
+               "A scenario line '20 perturb -5C' (or '-0.5V') steps the plant's output state at once, like\n"
+               "Bengtsson's cold spray on the heater; C needs --plant heater.");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

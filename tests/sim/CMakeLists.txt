@@ -1,6 +1,6 @@
 # Harness tests: plants against closed forms; the harness with the probe image in simavr; the CLI.
 add_executable(sim_tests test_plants.cpp test_harness.cpp test_pssim_cli.cpp test_bootloader.cpp test_devices.cpp
-                         test_lcd.cpp test_lcd_cli.cpp)
+                         test_lcd.cpp test_lcd_cli.cpp test_heater_cli.cpp)
 target_link_libraries(sim_tests PRIVATE pssim GTest::gtest_main)
 target_include_directories(sim_tests PRIVATE ../support ${CMAKE_SOURCE_DIR}/bootloader)  # boot_format.h
 target_compile_definitions(sim_tests PRIVATE PROBE_ELF="${FW_OUTPUT_DIR}/harness_probe.elf"

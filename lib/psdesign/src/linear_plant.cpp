@@ -97,4 +97,20 @@ double LinearPlant::predict(double t) const {
     return (c_ * x)(0) + d_ * u_now_;
 }
 
+bool LinearPlant::perturb(double t, double delta_out) {
+    const double cc = c_.squaredNorm();
+    if (!(cc > 0)) return false;
+    advance_to(t);
+    x_ += c_.transpose() * (delta_out / cc);
+    return true;
+}
+
+void LinearPlant::hold(double u) {
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(a_);
+    if (!lu.isInvertible()) throw std::invalid_argument("LinearPlant::hold: A is singular, no rest state");
+    x_ = -lu.solve(b_ * u);
+    u_now_ = u;        // the input acting now ...
+    pending_.clear();  // ... and during the last L seconds: the delay line holds u as well
+}
+
 }  // namespace psdesign

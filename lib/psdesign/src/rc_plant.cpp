@@ -37,4 +37,10 @@ void RcPlant::set_load(double t, bool on, double ohms) {
     load_ = on ? ohms : 0.0;
 }
 
+bool RcPlant::perturb(double t, double delta_out) {
+    output(t);
+    y_ += delta_out;
+    return true;
+}
+
 }  // namespace psdesign

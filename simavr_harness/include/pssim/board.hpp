@@ -3,7 +3,8 @@
 // setpoint potentiometer, UART0 at 38400 baud, the EEPROM backed by a file, the 2 x 16 LCD and the
 // buttons S1..S4 on the LCD's data lines (lcd.hpp, buttons.hpp).
 //
-// The run is recorded as events (every PWM edge, ADC sample, load change and firmware data line); the
+// The run is recorded as events (every PWM edge, ADC sample, load change, perturbation and firmware data
+// line); the
 // trace at a fixed step and the VCD are produced afterwards by replaying the plant from its initial
 // state. So sampling a trace costs nothing while the AVR runs (a 1 kHz timer would cost more than a
 // sleeping AVR) and the trace is exact at every step.
@@ -11,6 +12,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -61,6 +63,13 @@ public:
     void use_plant(std::unique_ptr<psdesign::Plant> p);
     void set_load(bool on, double ohms);
     bool load() const { return load_on_; }
+    // A sudden step of the plant's output state by delta_V now (psdesign::Plant::perturb), recorded so the
+    // trace replays it. Throws InputError if the plant has no such step.
+    void perturb(double delta_V);
+    // Sensor noise: each conversion of the plant's channel (ADC5) sees the plant's voltage plus a uniform
+    // pseudo-random offset in +-lsb LSB (1 LSB = 5 V / 1024), before quantisation; seed picks the stream
+    // (std::mt19937), so the same seed gives the same run. 0 (the default): none.
+    void set_adc_noise(double lsb, uint32_t seed);
     void set_setpoint_voltage(double volts);  // the potentiometer on ADC4
 
     void start();        // EEPROM file loaded, power-on reset
@@ -91,10 +100,14 @@ private:
 
     struct Edge { uint64_t cycle; bool level; };
     struct Load { double t; bool on; double ohms; };
+    struct Perturbation { double t, delta_V; };
     struct Sample { double t; uint16_t code; };
     struct Report { double t, w, m; };
     std::vector<Edge> edges_;
     std::vector<Load> loads_;
+    std::vector<Perturbation> perturbations_;
+    double noise_V_ = 0.0;  // half-width of the ADC5 noise
+    std::mt19937 noise_rng_;
     std::vector<Sample> samples_;
     std::vector<Report> reports_;
 };

@@ -9,6 +9,10 @@
 //   2.0  press S2 0.15               press S2 (S1..S4 = buttons 0..3), release it 0.15 s later
 //                                    (the duration is optional, 0.1 s by default)
 //   2.0  hold S3 1.2                 the same, the duration required (a held button, e.g. to repeat)
+//   20   perturb -5C                 a sudden step of the plant's output state (Bengtsson's cold spray on
+//   20   perturb -0.5V               the heater): y jumps by the amount at once, then the plant recovers
+//                                    by itself (its own T); C needs a plant whose output is a temperature
+//                                    (--plant heater), V is volts of the plant's output
 //   4.0  power-cycle                 power off and on (EEPROM kept, saved to --eeprom)
 //   4.5  reset                       external reset (the reset button)
 //   9.5  end                         stop the run
@@ -21,11 +25,11 @@
 namespace pssim {
 
 struct Event {
-    enum class Kind { uart, load_on, load_off, adc, button_press, button_release, power_cycle, reset, end };
+    enum class Kind { uart, load_on, load_off, adc, button_press, button_release, perturb, power_cycle, reset, end };
     double t = 0;
     Kind kind = Kind::end;
-    std::string text;   // uart: the line
-    double value = 0;   // load ohms, adc volts
+    std::string text;   // uart: the line; perturb: the unit, "C" or "V"
+    double value = 0;   // load ohms, adc volts, perturb amount (in its unit)
     int channel = 0;    // adc channel, button number
     std::string where;  // file:line, for messages
 };

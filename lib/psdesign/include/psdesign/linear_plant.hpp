@@ -28,6 +28,14 @@ public:
     double output(double t) override;
     double predict(double t) const override;
     std::unique_ptr<Plant> clone() const override { return std::make_unique<LinearPlant>(*this); }
+    // x += delta C^T / (C C^T): the smallest state shift that moves y by delta; the rest is the plant's own
+    // response (a first-order plant decays back with its T). false if C = 0.
+    bool perturb(double t, double delta_out) override;
+
+    // At rest with the input u held since ever (before any set_input): x = -A^-1 B u, and the dead-time
+    // line full of u, so the output stays at its steady value until the input changes. Throws if A is
+    // singular (an integrator has no rest state).
+    void hold(double u);
 
     size_t cached_intervals() const { return cache_.size(); }
 

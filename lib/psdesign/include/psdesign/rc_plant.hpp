@@ -14,6 +14,8 @@ public:
     double predict(double t) const override;
     std::unique_ptr<Plant> clone() const override { return std::make_unique<RcPlant>(*this); }
     void set_load(double t, bool on, double ohms) override;
+    // The capacitor's voltage jumps by delta_out (charge put on or taken off C at once).
+    bool perturb(double t, double delta_out) override;
 
     double gain() const;           // K with the present load
     double time_constant() const;  // T with the present load, s
