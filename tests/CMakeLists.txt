@@ -9,6 +9,7 @@ add_executable(unit_tests
   unit/test_anti_windup_bumpless.cpp
   unit/test_closed_loop_reference.cpp
   unit/test_psctl_design_cli.cpp
+  unit/test_psctl_tune_table2.cpp
   unit/test_psctl_offline_cli.cpp
   unit/test_psctl_hex_image.cpp
   unit/test_psctl_usage_cli.cpp

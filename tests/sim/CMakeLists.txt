@@ -68,3 +68,11 @@ foreach(_case params refusals tune-rc tune-fopdt image link chatter restore inte
             ${FW_OUTPUT_DIR}/pscontrol.hex ${FW_OUTPUT_DIR}/psboot.hex)
   set_tests_properties(psctl_${_case} PROPERTIES TIMEOUT 200)
 endforeach()
+
+# Bengtsson's heating-plant identification as a user would do it: psctl step 1 -> 3 V, psctl tune --model
+# fopdt --ts 4.4 gives K, L, T within 5 %; the printed firmware commands taken or refused as tune says
+# (tests/sim/identify_heater.sh; about 25 s at --speed 40).
+add_test(NAME psctl_identify_heater
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/identify_heater.sh $<TARGET_FILE:psctl> $<TARGET_FILE:pssim_cli>
+          ${FW_OUTPUT_DIR}/pscontrol.hex)
+set_tests_properties(psctl_identify_heater PROPERTIES TIMEOUT 120)

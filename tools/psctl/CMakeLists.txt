@@ -2,7 +2,7 @@
 add_library(psctl_core STATIC src/design_cmd.cpp src/board_cmd.cpp src/capture.cpp src/capture_cmd.cpp src/cli_checks.cpp
                               src/device.cpp src/interrupt.cpp src/flash_cmd.cpp src/hex_image.cpp src/params_cmd.cpp
                               src/eeprom_image_cmd.cpp src/param_file.cpp src/reply_decode.cpp src/serial_port.cpp src/tune_cmd.cpp
-                              src/usage_error.cpp)
+                              src/usage_error.cpp src/zn_table2.cpp)
 target_include_directories(psctl_core PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(psctl_core PUBLIC psdesign psapp)
 add_executable(psctl src/main.cpp)

@@ -13,6 +13,7 @@
 #include "psdesign/closed_loop.hpp"
 #include "psdesign/sampling_design.hpp"
 #include "psdesign/ziegler_nichols.hpp"
+#include "zn_table2.hpp"
 
 namespace psctl {
 namespace {
@@ -39,20 +40,14 @@ ordered_json tuning_json(const psdesign::PidTuning& t, bool pid) {
 void run_zn(const ZnOptions& o) {
     const auto pi = psdesign::zn_pi(o.gain, o.deadtime, o.timeconst);
     const auto pid = psdesign::zn_pid(o.gain, o.deadtime, o.timeconst);
-    const auto epi = psdesign::euler_pi(pi, o.ts);
-    const auto epid = psdesign::euler_pid(pid, o.ts);
-    const auto bpi = psdesign::bilinear_pi(pi, o.ts);
-    const auto bpid = psdesign::bilinear_pid(pid, o.ts);
+    const Table2 t2 = table2(pi, pid, o.ts);
     if (o.json) {
         ordered_json j;
         j["input"] = {{"gain", o.gain}, {"deadtime_s", o.deadtime}, {"timeconst_s", o.timeconst},
                       {"ts_s", o.ts}};
         j["pi"] = tuning_json(pi, false);
         j["pid"] = tuning_json(pid, true);
-        j["euler_pi"] = {{"kp", epi.kp}, {"ki", epi.ki}};
-        j["euler_pid"] = {{"kp", epid.kp}, {"ki", epid.ki}, {"kd", epid.kd}};
-        j["bilinear_pi"] = {{"b0", bpi.b0}, {"b1", bpi.b1}};
-        j["bilinear_pid"] = {{"b0", bpid.b0}, {"b1", bpid.b1}, {"b2", bpid.b2}};
+        add_table2_json(j, t2);
         std::cout << j.dump(2) << "\n";
         return;
     }
@@ -60,15 +55,7 @@ void run_zn(const ZnOptions& o) {
                 o.gain, o.deadtime, o.timeconst, o.ts);
     std::printf("  %-4s Kp = %-12.6g Ti = %-10.6g s\n", "PI", pi.kp, pi.ti);
     std::printf("  %-4s Kp = %-12.6g Ti = %-10.6g s  Td = %.6g s\n\n", "PID", pid.kp, pid.ti, pid.td);
-    std::printf("Integer algorithms (Bengtsson Table 2; rounded, exact in brackets):\n");
-    std::printf("  Euler PI      u = %.0f e + %.0f sum(e)                      [%.4f, %.4f]\n", epi.kp,
-                std::round(epi.ki), epi.kp, epi.ki);
-    std::printf("  Euler PID     u = %.0f e + %.0f sum(e) + %.0f (e - e1)        [%.4f, %.4f, %.4f]\n",
-                std::round(epid.kp), std::round(epid.ki), std::round(epid.kd), epid.kp, epid.ki, epid.kd);
-    std::printf("  Bilinear PI   u = u1 + %.0f e + %.0f e1                      [%.4f, %.4f]\n",
-                std::round(bpi.b0), std::round(bpi.b1), bpi.b0, bpi.b1);
-    std::printf("  Bilinear PID  u = u2 + %.0f e + %.0f e1 + %.0f e2            [%.4f, %.4f, %.4f]\n",
-                std::round(bpid.b0), std::round(bpid.b1), std::round(bpid.b2), bpid.b0, bpid.b1, bpid.b2);
+    print_table2(t2);
 }
 
 void run_rc(const RcOptions& o) {

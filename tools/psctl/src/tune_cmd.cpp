@@ -8,11 +8,16 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "cli_checks.hpp"
+#include "param_file.hpp"
+#include "pscontrol/controller.hpp"
 #include "psdesign/identify.hpp"
 #include "psdesign/sampling_design.hpp"
 #include "psdesign/ziegler_nichols.hpp"
+#include "zn_table2.hpp"
 
 namespace psctl {
 namespace {
@@ -55,11 +60,66 @@ psdesign::StepRecord read_step_csv(const std::string& path) {
 struct TuneOptions {
     std::string csv, model = "first-order";
     double tw = 0;  // 0: T
-    int adc_bits = 10;
+    double ts = 0;  // 0: no Table 2
+    int adc_bits = 10, pwm_bits = 16;
     bool json = false;
 };
 
+// A value as the shell takes it: a point, at most three decimals, no trailing zeros ("21.74", "27").
+std::string shell_number(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3f", v);
+    std::string s = b;
+    while (s.back() == '0') s.pop_back();
+    if (s.back() == '.') s.pop_back();
+    return s;
+}
+
+// The shell commands that run one of Bengtsson's laws with a Table 1 tuning on this board (volts:
+// K_P in V/V, T_I, T_D, T_v in s), and whether the firmware would take the set: its parameter ranges
+// and its fixed-point headroom (the same checks as eeprom-image). kr comes last so that the sets on the
+// way, from the defaults, have small gains.
+struct FirmwareSet {
+    std::string algo;
+    std::vector<std::string> commands;
+    std::string refusal;  // empty: accepted
+};
+
+FirmwareSet firmware_set(const std::string& algo, const psdesign::PidTuning& p, double ts, bool pid) {
+    FirmwareSet f{algo, {}, {}};
+    std::vector<std::pair<std::string, std::string>> values = {{"algo", algo}, {"tv", shell_number(ts)},
+                                                               {"ti", shell_number(p.ti)}};
+    if (pid) values.push_back({"td", shell_number(p.td)});
+    values.push_back({"kr", shell_number(p.kp)});
+    std::string file;
+    for (const auto& [name, value] : values) {
+        f.commands.push_back("set " + name + " " + value);
+        file += name + " = " + value + "\n";
+    }
+    try {
+        pscontrol::ParamSet set;
+        pscontrol::default_params(set);
+        for (const auto& e : parse_params(file, "set")) set.set(e.id, e.raw);
+        pscontrol::Controller c;
+        const pscontrol::Status st = c.configure(pscontrol::param_algorithm(set), pscontrol::controller_params(set));
+        if (st != pscontrol::Status::ok) f.refusal = pscontrol::status_text(st);
+    } catch (const std::invalid_argument& e) {  // "set:5: kr = 43.48: out of range (0.000 .. 30.000)"
+        const std::string m = e.what();
+        const size_t at = m.find(": ");
+        f.refusal = at == std::string::npos ? m : m.substr(at + 2);
+    }
+    return f;
+}
+
+std::string joined(const std::vector<std::string>& v, const char* sep) {
+    std::string s;
+    for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
+    return s;
+}
+
 void run_tune(const TuneOptions& o) {
+    if (o.ts > 0 && o.model != "fopdt")
+        throw std::invalid_argument("--ts: Bengtsson's Table 2 needs the dead time of a fit with --model fopdt");
     const auto rec = read_step_csv(o.csv);
     const auto kind = o.model == "fopdt" ? psdesign::ModelKind::fopdt : psdesign::ModelKind::first_order;
     const psdesign::StepFit f = psdesign::fit_step(rec, kind);
@@ -72,6 +132,18 @@ void run_tune(const TuneOptions& o) {
     const bool zn = f.l > 0;
     psdesign::PidTuning pi{}, pid{};
     if (zn) pi = psdesign::zn_pi(f.k, f.l, f.t), pid = psdesign::zn_pid(f.k, f.l, f.t);
+    const bool t2 = o.ts > 0;
+    if (t2 && !zn)
+        throw std::invalid_argument(o.csv + ": the fit finds no dead time (L = 0): no Ziegler-Nichols tuning for --ts");
+    // Bengtsson's units: e in ADC counts, u in PWM counts, both over the same 0 .. 5 V
+    const double k_counts = f.k * std::ldexp(1.0, o.adc_bits) / std::ldexp(1.0, o.pwm_bits);
+    Table2 table{};
+    std::vector<FirmwareSet> fw;
+    if (t2) {
+        table = table2(psdesign::zn_pi(k_counts, f.l, f.t), psdesign::zn_pid(k_counts, f.l, f.t), o.ts);
+        fw = {firmware_set("euler-pi", pi, o.ts, false), firmware_set("euler-pid", pid, o.ts, true),
+              firmware_set("bilinear-pi", pi, o.ts, false), firmware_set("bilinear-pid", pid, o.ts, true)};
+    }
     if (o.json) {
         ordered_json j;
         j["model"] = o.model;
@@ -84,6 +156,18 @@ void run_tune(const TuneOptions& o) {
         if (zn) {
             j["zn_pi"] = {{"kp", pi.kp}, {"ti_s", pi.ti}};
             j["zn_pid"] = {{"kp", pid.kp}, {"ti_s", pid.ti}, {"td_s", pid.td}};
+        }
+        if (t2) {
+            ordered_json t = {{"ts_s", o.ts}, {"adc_bits", o.adc_bits}, {"pwm_bits", o.pwm_bits},
+                              {"gain_counts", k_counts}};
+            add_table2_json(t, table);
+            j["table2"] = t;
+            ordered_json fj;
+            for (const auto& s : fw) {
+                fj[s.algo] = {{"commands", s.commands}, {"accepted", s.refusal.empty()}};
+                if (!s.refusal.empty()) fj[s.algo]["refusal"] = s.refusal;
+            }
+            j["firmware"] = fj;
         }
         std::cout << j.dump(2) << "\n";
         return;
@@ -101,8 +185,21 @@ void run_tune(const TuneOptions& o) {
         std::printf("Ziegler-Nichols step response (Bengtsson Table 1):\n");
         std::printf("  PI:  Kp = %.4g   Ti = %.4g s\n", pi.kp, pi.ti);
         std::printf("  PID: Kp = %.4g   Ti = %.4g s   Td = %.4g s\n", pid.kp, pid.ti, pid.td);
-        std::printf("  integer coefficients: psctl design zn --gain %.6g --deadtime %.4g --timeconst %.4g --ts TS\n",
-                    f.k, f.l, f.t);
+        if (!t2) {
+            std::printf("  integer coefficients: psctl design zn --gain %.6g --deadtime %.4g --timeconst %.4g --ts TS\n",
+                        f.k, f.l, f.t);
+            return;
+        }
+        std::printf("\nIn Bengtsson's units (e in %d-bit ADC counts, u in %d-bit PWM counts): K = %.6g, T_s = %.4g s\n",
+                    o.adc_bits, o.pwm_bits, k_counts, o.ts);
+        std::printf("  (psctl design zn --gain %.6g --deadtime %.4g --timeconst %.4g --ts %.4g)\n", k_counts, f.l, f.t,
+                    o.ts);
+        print_table2(table);
+        std::printf("\nOn this board (volts: kr = Kp in V/V, ti, td and tv in s), the shell's commands:\n");
+        for (const auto& s : fw) {
+            std::printf("  %-13s %s\n", (s.algo + ":").c_str(), joined(s.commands, "; ").c_str());
+            if (!s.refusal.empty()) std::printf("  %-13s (the firmware refuses this set: %s)\n", "", s.refusal.c_str());
+        }
     } else {
         std::printf("Ziegler-Nichols needs a dead time: fit with --model fopdt.\n");
     }
@@ -116,7 +213,11 @@ void add_tune_command(CLI::App& app) {
     tune->add_option("--csv", to->csv, "a step record with columns t_s, u_V, y_V (psctl step)")->required();
     tune->add_option("--model", to->model, "first-order | fopdt")->capture_default_str()->check(CLI::IsMember({"first-order", "fopdt"}));
     tune->add_option("--tw", to->tw, "desired closed-loop time constant T_w for the PS [s] (default: T)")->check(positive());
-    tune->add_option("--adc-bits", to->adc_bits, "ADC resolution for rule (d)")->capture_default_str()->check(between(1, 24));
+    tune->add_option("--adc-bits", to->adc_bits, "ADC resolution for rule (d) and the counts of --ts")->capture_default_str()->check(between(1, 24));
+    auto* ts = tune->add_option("--ts", to->ts, "sample time T_s [s]: Bengtsson's Table 2 in counts, and the firmware's commands (--model fopdt)")
+                   ->check(positive());
+    tune->add_option("--pwm-bits", to->pwm_bits, "PWM resolution of Bengtsson's u counts (with --ts)")->capture_default_str()
+        ->check(between(1, 24))->needs(ts);
     tune->add_flag("--json", to->json, "one JSON object instead of the text");
     tune->callback([to] { run_tune(*to); });
 
