@@ -7,13 +7,11 @@
 set -euo pipefail
 psctl=$1 pssim=$2 app=$3
 
-# The plant: K = 0.46 V/V, L = 9 s, T = 100 s (Bengtsson's K = 188/26215 counts/count is 0.459 V/V).
-# fopdt starts at 0 V, so the step settles at 1 V first, 500 s (5 T: the rest of the start transient,
-# 0.46 V e^-5 = 3 mV, is 0.3 % of the 0.92 V step). heater:start=30.3 starts at rest (its ambient
-# offset of 2.57 V does not change K, L, T): switch to PLANT=heater:start=30.3 and SETTLE=20 once
-# pssim has it.
-PLANT=fopdt:0.46,9,100
-SETTLE=500
+# The plant: Bengtsson's heating plant as pssim models it (docs/simulation.md): K = 0.46 V/V (his
+# K = 188/26215 counts/count is 0.459 V/V), L = 9 s, T = 100 s, 25.7 C ambient; start=30.3 starts it at
+# rest at 20 % duty (1 V on the pin: 3.03 V at the sensor), so the board settles for only 20 s.
+PLANT=heater:start=30.3
+SETTLE=20
 K=0.46 L=9 T=100
 # Sampled at Bengtsson's T_s = 4.4 s (T_v = 1 s fits the same: K 0.462, L 8.79 s, T 100.0 s); ε = 1 (the
 # default) puts the step on a sample instant, so u_V in the capture is exact. 44 s before the step (y0),

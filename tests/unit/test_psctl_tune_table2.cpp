@@ -153,22 +153,26 @@ TEST(PsctlTuneTable2, FirmwareCommandsInVoltsWithTheFirmwaresVerdict) {
     ASSERT_EQ(kr.rfind("set kr ", 0), 0u) << kr;
     EXPECT_NEAR(std::stod(kr.substr(7)), j["zn_pi"]["kp"].get<double>(), 0.0005);
     EXPECT_NEAR(std::stod(kr.substr(7)), 21.787, 0.02);
-    EXPECT_FALSE(epi["accepted"].get<bool>());
-    EXPECT_EQ(epi["refusal"], "gain too high for fixed point");
+    // K_P = 22 V/V runs with the error clamped to 512 counts (lib/pscontrol coefficients.hpp, e_shift)
+    EXPECT_TRUE(epi["accepted"].get<bool>()) << epi.dump();
+    EXPECT_FALSE(epi.contains("refusal"));
+    for (const char* law : {"euler-pid", "bilinear-pi", "bilinear-pid"})
+        EXPECT_TRUE(j["firmware"][law]["accepted"].get<bool>()) << law << j["firmware"].dump(2);
     const auto& bpid = j["firmware"]["bilinear-pid"];
     ASSERT_EQ(bpid["commands"].size(), 5u);
     EXPECT_EQ(bpid["commands"][3].get<std::string>().rfind("set td 4.5", 0), 0u) << bpid.dump();
     std::remove(csv.c_str());
 
-    // a plant with four times the gain: Kp = 5 V/V, the PI laws fit the headroom, the PIDs do not
-    csv = write_fopdt_csv(2.0, 9, 100, 1.0, 2.0);
-    j = tune_json(csv, "--ts 4.4");
+    // the same plant sampled at 1 s: T_D / T_s = 4.5 puts the PIDs' derivative beyond what the fixed point
+    // can run at any error clamp (the PI laws fit)
+    csv = write_fopdt_csv(kBengtssonGainVolts, 9, 100, 1.0, 3.0);
+    j = tune_json(csv, "--ts 1");
     EXPECT_TRUE(j["firmware"]["euler-pi"]["accepted"].get<bool>()) << j["firmware"].dump(2);
     EXPECT_FALSE(j["firmware"]["euler-pi"].contains("refusal"));
     EXPECT_TRUE(j["firmware"]["bilinear-pi"]["accepted"].get<bool>());
     EXPECT_EQ(j["firmware"]["euler-pid"]["refusal"], "gain too high for fixed point");
-    const auto text = psctl("tune --csv " + csv + " --model fopdt --ts 4.4").out;
-    const size_t line = text.find("  euler-pi:     set algo euler-pi; set tv 4.4; set ti ");
+    const auto text = psctl("tune --csv " + csv + " --model fopdt --ts 1").out;
+    const size_t line = text.find("  euler-pi:     set algo euler-pi; set tv 1; set ti ");
     ASSERT_NE(line, std::string::npos) << text;
     EXPECT_EQ(text.find("\n", line) + 1, text.find("  euler-pid:    set algo euler-pid;")) << text;  // no refusal
 
