@@ -77,6 +77,7 @@ add_subdirectory(lib/psapp)
 add_subdirectory(lib/psdesign)
 add_subdirectory(simavr_harness)
 add_subdirectory(tools/psctl)
+add_subdirectory(tools/psstudy)
 
 enable_testing()
 add_subdirectory(tests)

@@ -71,8 +71,15 @@ endforeach()
 
 # Bengtsson's heating-plant identification as a user would do it: psctl step 1 -> 3 V, psctl tune --model
 # fopdt --ts 4.4 gives K, L, T within 5 %; the printed firmware commands taken or refused as tune says
-# (tests/sim/identify_heater.sh; about 25 s at --speed 40).
+# (tools/psstudy/identify_heater.sh; about 25 s at --speed 40).
 add_test(NAME psctl_identify_heater
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/identify_heater.sh $<TARGET_FILE:psctl> $<TARGET_FILE:pssim_cli>
-          ${FW_OUTPUT_DIR}/pscontrol.hex)
-set_tests_properties(psctl_identify_heater PROPERTIES TIMEOUT 120)
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tools/psstudy/identify_heater.sh $<TARGET_FILE:psctl> $<TARGET_FILE:pssim_cli>
+          ${FW_OUTPUT_DIR}/pscontrol.hex ${CMAKE_BINARY_DIR}/study-ctest)
+set_tests_properties(psctl_identify_heater PROPERTIES TIMEOUT 120 FIXTURES_SETUP heater_identified)
+# The heating study's reduced version (docs/heating.md): the six laws through the three 17-minute tests
+# on the paper's plant, from that identification; every run completes and settles into a bounded regime,
+# and a repeated run's trace is byte-identical. Not which law wins.
+add_test(NAME study_heating_reduced
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tools/psstudy/study_heating.sh $<TARGET_FILE_DIR:psctl> ${FW_OUTPUT_DIR}
+          ${CMAKE_BINARY_DIR}/study-ctest --reduced --reuse-identification)
+set_tests_properties(study_heating_reduced PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED heater_identified)

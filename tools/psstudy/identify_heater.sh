@@ -3,9 +3,10 @@
 # psctl step 20 % -> 60 % duty (1 V -> 3 V on the pin), then psctl tune --model fopdt --ts 4.4 finds
 # K, L and T within 5 % of the plant's; the shell commands tune prints are sent to the board, which
 # takes or refuses each set as tune said it would.
-# Usage: identify_heater.sh PSCTL PSSIM APP_HEX
+# Usage: identify_heater.sh PSCTL PSSIM APP_IMAGE [OUTDIR]
+# OUTDIR (./run study heating): the capture and tune's outputs are kept there (step.csv, tune.txt, tune.json).
 set -euo pipefail
-psctl=$1 pssim=$2 app=$3
+psctl=$1 pssim=$2 app=$3 keep=${4:-}
 
 # The plant: Bengtsson's heating plant as pssim models it (docs/simulation.md): K = 0.46 V/V (his
 # K = 188/26215 counts/count is 0.459 V/V), L = 9 s, T = 100 s, 25.7 C ambient; start=30.3 starts it at
@@ -76,3 +77,4 @@ done < <(sed -n 's/^  \(euler-pid*\|bilinear-pid*\): *\(set algo .*\)$/\1: \2/p'
 [ "$laws" -eq 4 ] || fail "$laws laws' commands in tune's output, not 4"
 ps status | grep -q "mode=auto" || fail "the board is not in auto mode"
 echo "wall time $(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }') s"
+if [ -n "$keep" ]; then mkdir -p "$keep" && cp "$work/step.csv" "$work/tune.txt" "$work/tune.json" "$keep/"; fi
