@@ -5,6 +5,7 @@ include(GoogleTest)
 add_executable(unit_tests
   unit/test_coefficients.cpp
   unit/test_high_gain_clamp.cpp
+  unit/test_heating_metrics.cpp
   unit/test_design_tables.cpp
   unit/test_laws_vs_reference.cpp
   unit/test_anti_windup_bumpless.cpp
@@ -20,7 +21,7 @@ add_executable(unit_tests
   unit/test_identify.cpp
   unit/test_param_file.cpp
   unit/test_protocol_doc.cpp)
-target_link_libraries(unit_tests PRIVATE psapp psdesign psctl_core GTest::gtest_main)
+target_link_libraries(unit_tests PRIVATE psapp psdesign psctl_core psstudy_core GTest::gtest_main)
 target_include_directories(unit_tests PRIVATE support)
 target_compile_definitions(unit_tests PRIVATE PSCTL_BIN="$<TARGET_FILE:psctl>" PSC_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            PSC_FW_DIR="${FW_OUTPUT_DIR}")

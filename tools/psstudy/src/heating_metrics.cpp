@@ -17,6 +17,7 @@ TestFigures test_figures(const std::vector<TraceSample>& trace, const TestWindow
     double lo = 1e9, hi = -1e9, lo0 = 1e9, hi0 = -1e9, tail_sum = 0, tail_n = 0, last_out = -1, prev_t = NAN, prev_m = NAN, t10 = -1, t90 = -1, lowest = 1e9;
     bool dip_seen = false, first = true;
     for (const TraceSample& s : trace) {
+        if (s.t_s < w.event_s && !std::isnan(s.m_V)) prev_m = s.m_V;  // the output before the event
         if (s.t_s < w.event_s || s.t_s > end) continue;
         const double rel = s.t_s - w.event_s, err = w.to_C - s.y_C;
         if (!first) f.iae_Cs += std::fabs(err) * (s.t_s - prev_t);  // rectangle: the trace step is small

@@ -1,8 +1,8 @@
 // Conversion of physical parameters to Q16 integer coefficients, in integer arithmetic only (the firmware
 // runs this whenever a parameter changes). Each coefficient is the exact rational value rounded once to
-// the nearest Q16 step: terms are formed in Q24 (each within 2^-25), summed (at most 4 half-steps of Q24
+// the nearest Q16 step: terms are formed in Q23 (each within 2^-24), summed (at most 4 half-steps of Q23
 // in b1 = 2 Ki' - 2 Kd'), then rounded once to Q16, so the worst-case error of any coefficient is
-// 0.5 * 2^-16 + 2 * 2^-24 = 7.75e-6 absolute (docs/controllers.md; checked against a double-precision
+// 0.5 * 2^-16 + 2 * 2^-23 = 7.87e-6 absolute (docs/controllers.md; checked against a double-precision
 // reference in tests/unit/test_coefficients.cpp). The kernel's PS and Euler coefficients are exact integer
 // sums of the rounded kp, ki, kd, so the law run is exactly the law with those three coefficients.
 #pragma once
