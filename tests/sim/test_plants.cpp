@@ -83,6 +83,22 @@ TEST(LinearPlant, DeadTimeDelaysTheInputByL) {
     EXPECT_NEAR(p.predict(300.0), p.output(300.0), 1e-12);
 }
 
+// predict() from a state last advanced long ago (the pin at 0 % or 100 % duty has no edges): the inputs
+// waiting in the dead-time line act on the way, as output() would apply them. Found by the heating
+// study: at 0 % duty after 100 % the ADC saw the temperature still rising, so a bilinear PID stayed at 0 %.
+TEST(LinearPlant, PredictAppliesTheDelayedInputsFallingDue) {
+    auto p = LinearPlant::fopdt(0.46, 9.0, 100.0);
+    p.set_input(0.0, 5.0);
+    p.set_input(20.0, 0.0);  // falls due at 29 s; nothing advances the plant after this
+    for (double t : {25.0, 29.0, 40.0, 200.0}) {
+        auto reference = p;
+        EXPECT_NEAR(p.predict(t), reference.output(t), 1e-12) << t;
+    }
+    // the closed form at 200 s: heated 9 s .. 29 s, then cooling
+    const double peak = 0.46 * 5 * (1 - std::exp(-20.0 / 100));
+    EXPECT_NEAR(p.predict(200.0), peak * std::exp(-(200.0 - 29.0) / 100), 1e-9);
+}
+
 // Issue 12 item 15: first_order(NaN, 1) was accepted and every output was NaN (pssim printed
 // "nan -> 3.000", ripple "-inf mV"); NaN passes a plain "t <= 0" or "l < 0" test.
 TEST(LinearPlant, FactoriesRefuseNonFiniteParameters) {

@@ -90,11 +90,22 @@ double LinearPlant::output(double t) {
 }
 
 double LinearPlant::predict(double t) const {
-    if (t <= t_) return (c_ * x_)(0) + d_ * u_now_;
-    // The prediction ignores a delayed input falling due before t (at most one ADC sampling delay).
-    const Step& s = step_for(t - t_);
-    const Eigen::VectorXd x = s.first * x_ + s.second * u_now_;
-    return (c_ * x)(0) + d_ * u_now_;
+    // advance_to() on copies of the state: the delayed inputs falling due before t act on the way. (They
+    // matter: at 0 % or 100 % duty the pin has no edges, so the harness asks for the ADC's sample long
+    // after the plant last moved, and the dead-time line may hold several changes by then.)
+    Eigen::VectorXd x = x_;
+    double tt = t_, u = u_now_;
+    auto due = pending_.begin();
+    while (t > tt) {
+        const double next = due == pending_.end() ? t : std::min(t, due->first);
+        if (next > tt) {
+            const Step& s = step_for(next - tt);
+            x = s.first * x + s.second * u;
+            tt = next;
+        }
+        for (; due != pending_.end() && due->first <= tt; ++due) u = due->second;
+    }
+    return (c_ * x)(0) + d_ * u;
 }
 
 bool LinearPlant::perturb(double t, double delta_out) {

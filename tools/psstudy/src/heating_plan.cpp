@@ -60,9 +60,10 @@ std::vector<HeatingTest> heating_tests() {
 }
 
 std::vector<PlantVariant> plant_variants(bool reduced) {
-    if (reduced) return {{"nominal", 1, 1, 0}};
-    return {{"nominal", 1, 1, 0}, {"L-30%", 0.7, 1, 0}, {"L+30%", 1.3, 1, 0},
-            {"T-30%", 1, 0.7, 0}, {"T+30%", 1, 1.3, 0}, {"noise 1 LSB", 1, 1, 1}};
+    if (reduced) return {{"nominal", 1, 1, 0, 0}};
+    return {{"nominal", 1, 1, 0, 0},  {"L-30%", 0.7, 1, 0, 0},      {"L+30%", 1.3, 1, 0, 0},
+            {"T-30%", 1, 0.7, 0, 0},  {"T+30%", 1, 1.3, 0, 0},      {"noise 1 LSB", 1, 1, 1, 0},
+            {"eps 1 (output a sample late)", 1, 1, 0, 1}};
 }
 
 namespace {
@@ -117,6 +118,9 @@ std::string scenario_text(const Run& r) {
     s << "0.07 uart set td " << fmt("%.3f", r.law.td) << "\n";
     s << "0.08 uart set algo " << r.law.algo << "\n";
     s << "0.09 uart set kr " << fmt("%.3f", r.law.kr) << "\n";
+    // when the output is applied: at once (Bengtsson's ISR writes the duty right after computing it) or
+    // a whole T_v after the sample (the firmware's default, Chamraz's eps = 1)
+    s << "0.095 uart set eps " << fmt("%.0f", r.plant.eps) << "\n";
     s << "0.10 uart set w " << fmt("%.3f", psdesign::HeaterModel::volts(w.from_C)) << "\n";
     s << "5 uart mode auto\n";
     if (w.kind == TestKind::cooling)

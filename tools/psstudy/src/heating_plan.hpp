@@ -36,10 +36,14 @@ struct HeatingTest {
 constexpr double kEventS = 60, kLengthS = 17 * 60, kCoolingDipC = 5;
 std::vector<HeatingTest> heating_tests();
 
+// The plant as identified, or changed beyond the paper; and one loop variant: the output applied a
+// whole sample late (the firmware's default eps = 1), where every other run applies it at once (eps = 0)
+// as Bengtsson's interrupt does.
 struct PlantVariant {
     std::string name;      // nominal, L-30%, ...
     double l_factor = 1, t_factor = 1;
     int adc_noise_lsb = 0;
+    double eps = 0;
 };
 std::vector<PlantVariant> plant_variants(bool reduced);
 
