@@ -1,5 +1,6 @@
 #include "shell.hpp"
 
+#include <avr/io.h>
 #include <avr/pgmspace.h>
 
 #include <stddef.h>
@@ -39,7 +40,6 @@ struct Shell {
     uint8_t len;
     uint8_t line_err;  // Err of the line being received (the first fault; a lost byte wins), 0: none
     bool line_ready;   // a whole line waits in `in` for room to answer
-    Job job;
     uint8_t job_n;     // j_get: parameters done; j_status: pieces done; j_count: entries counted (0: none)
     uint16_t log_every;    // `log every N` (0: off)
     uint16_t log_left;     // steps to the next data line, counted down (0: off: one test for both)
@@ -50,7 +50,14 @@ struct Shell {
     Sample last;       // the latest control step (status, data lines)
     Sample status;     // the step `status` shows, taken at its first piece
 } g_shell;
+static_assert(offsetof(Shell, log_left) == offsetof(Shell, log_every) + 2 &&
+                  offsetof(Shell, log_dropped) == offsetof(Shell, log_every) + 4,
+              "shell_service reaches the three from &log_every");
 
+// The reply in progress is kept in GPIOR2, which nothing else in the application uses: IN/OUT take 2 B
+// where LDS/STS take 4 (7 places, 14 B). Every reset clears it: the shell starts with j_none.
+Job job() { return Job(GPIOR2); }
+void set_job(Job j) { GPIOR2 = j; }
 
 const char kIdent[] PROGMEM = " " PSCONTROL_IDENT;  // `version` and the greeting
 
@@ -142,21 +149,19 @@ void put_value(const Shell& sh, const Sample& s, uint8_t i) {
 
 // A data line from the step control_take_sample() gave (docs/protocol.md): n, w, y, m, e in mV, mode,
 // saturation as label:value pairs (Arduino Serial Plotter, <= 8). Never delays control: dropped while
-// the shell answers or when it does not fit, written whole or not at all.
+// the shell answers or when it does not fit, written whole or not at all (false: dropped).
 const char kDataLabels[] PROGMEM = "n:\0,w:\0,y:\0,m:\0,e:\0,mode:\0,sat:";
 const uint8_t kDataValues[] PROGMEM = {v_n, v_w, v_y, v_m, v_e, v_mode, v_sat};
-void data_line(Shell& sh) {
+bool data_line(Shell& sh) {
     // a reply being made or waiting (as the last pass left it, a save's too) has the TX buffer
-    if (sh.job || sh.line_ready || store_busy() || uart_tx_free() < kDataLineMax) {
-        ++sh.log_dropped;
-        return;
-    }
+    if (job() || sh.line_ready || store_busy() || uart_tx_free() < kDataLineMax) return false;
     const char* label = kDataLabels;
     for (uint8_t i = 0; i < sizeof kDataValues; ++i) {
         label = line_P(label);
         put_value(sh, sh.last, pgm_read_byte(&kDataValues[i]));
     }
     line_end();
+    return true;
 }
 
 // status, a number a pass (11 pieces): "ok mode=manual w=5000 y=5000 m=5000 sat=-1 n=4294967295
@@ -187,9 +192,9 @@ void event_line(const Event& e) {
 }
 
 // job_n is 0 at the start: it is reset as each job ends (2 places, not the 4 that start one)
-void start_job(Shell& sh, Job j) { sh.job = j; }
+void start_job(Shell&, Job j) { set_job(j); }
 void end_job(Shell& sh) {
-    sh.job = j_none;
+    set_job(j_none);
     sh.job_n = 0;
 }
 
@@ -205,7 +210,7 @@ void job_step(Shell& sh) {
     Event e;
     const uint8_t n = sh.job_n++;  // the piece this pass makes, counted here for every job
     uint8_t pieces;
-    switch (sh.job) {
+    switch (job()) {
         case j_get:
             put_param(ParamId(n));
             pieces = kParamCount;
@@ -394,15 +399,21 @@ void shell_init() {
 void shell_service() {
     Shell& sh = g_shell;
     // the step control_service() just made (it runs first in the main loop), as a data line if due
-    if (control_take_sample(sh.last) && sh.log_left && !--sh.log_left) {
-        sh.log_left = sh.log_every;
-        data_line(sh);
+    if (control_take_sample(sh.last)) {
+        // log_every, log_left, log_dropped through a pointer (LDD/STD: 2 B, LDS/STS: 4; 20 B in all)
+        uint16_t* every = &sh.log_every;
+        asm("" : "+z"(every));
+        uint16_t& left = every[1];
+        if (left && !--left) {
+            left = *every;
+            if (!data_line(sh)) ++every[2];  // log_dropped
+        }
     }
     receive(sh);
     // One answer (or piece of one) a pass, started only when a whole reply fits (replies are never cut);
     // while one waits or is being made (a save's too), data lines are dropped so that the TX buffer
     // drains (<= 33 ms at 38400 baud) and nothing comes between a reply's pieces.
-    if (sh.job) {
+    if (job()) {
         job_step(sh);
     } else if (uart_tx_free() >= kLineMax + 2) {
         // a save is carried on only while its reply would fit, and answered as it ends (the panel's too:

@@ -55,7 +55,8 @@ const char* parse_result_text(ParseResult r);
 ParseResult parse_decimal(const char* text, uint8_t decimals, uint32_t& v);
 // "1.25" -> 1250; enumerations by name. Range-checked. Nothing written on error.
 ParseResult parse_param(ParamId id, const char* text, int32_t& raw);
-// The text of an enumeration's value where it is (in flash on the AVR): its choice, "?" if it is none;
+// The text of an enumeration's value where it is (in flash on the AVR): its choice, "?" if it is none
+// (on the host; the firmware, whose values are all range-checked, gives raw within the range);
 // nullptr for a decimal parameter.
 const char* choice_word(ParamId id, int32_t raw);
 // raw -> "1.250" / "ps"; returns the length written (buf >= 16 bytes).
