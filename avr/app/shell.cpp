@@ -59,7 +59,7 @@ static_assert(offsetof(Shell, log_left) == offsetof(Shell, log_every) + 2 &&
 Job job() { return Job(GPIOR2); }
 void set_job(Job j) { GPIOR2 = j; }
 
-const char kIdent[] PROGMEM = " " PSCONTROL_IDENT;  // `version` and the greeting
+const char kIdent[] PROGMEM = "ok " PSCONTROL_IDENT;  // `version` and the greeting
 
 // Commands, in Cmd order; "\0"-separated in flash.
 enum Cmd : uint8_t { c_get, c_set, c_mode, c_status, c_save, c_load, c_defaults, c_events, c_log, c_version,
@@ -72,10 +72,7 @@ const uint8_t kArgs[c_none + 1] PROGMEM = {0x01, 0x22, 0x11, 0, 0, 0, 0, 0, 0x12
 void ok() { line_P(PSTR("ok")); }
 
 // "ok pscontrol <version> p<protocol> <chip>": `version` and the greeting
-void ident() {
-    ok();
-    line_P(kIdent);
-}
+void ident() { line_P(kIdent); }
 
 void err(Err code) {
     line_err(uint8_t(code));
@@ -246,16 +243,17 @@ void log_command(Shell& sh, const char* a, const char* b) {
     if (w > 2 || (b ? w != 2 : w == 2)) return err(Err::unknown_choice);  // N with `every` only
     uint16_t every = w;
     if (b) {
-        uint32_t n;  // (in memory for parse_decimal: kept apart from `every`, which stays in registers)
-        const ParseResult r = parse_decimal(b, 0, n);
-        if (r != ParseResult::ok) return err(Err(r));
+        const uint32_t n = parse_decimal(b, 0);
+        if (not_a_number(n)) return err(Err::bad_number);
         if (n > 10000) return err(Err::out_of_range);
         every = uint16_t(n);
     }
-    sh.log_every = sh.log_left = every;
+    uint16_t* log = &sh.log_every;  // and log_left after it (LDD/STD, as in shell_service)
+    asm("" : "+z"(log));
+    log[0] = log[1] = every;
     ok();
     line_P(PSTR(" log every="));
-    line_u16(sh.log_every);
+    line_u16(every);
     line_end();
 }
 

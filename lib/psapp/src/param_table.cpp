@@ -181,7 +181,7 @@ bool find_param(const char* name, ParamId& id) {
 
 const char* parse_result_text(ParseResult r) { return word_at(kParseText, uint8_t(r)); }
 
-ParseResult parse_decimal(const char* text, uint8_t decimals, uint32_t& out) {
+uint32_t parse_decimal(const char* text, uint8_t decimals) {
     uint32_t v = 0;
     uint8_t ints = 0;
     int8_t fracs = -1;  // -1 before the point, then the fraction digits (no separate flag: one register)
@@ -195,16 +195,15 @@ ParseResult parse_decimal(const char* text, uint8_t decimals, uint32_t& out) {
                 continue;
             }
             d = uint8_t(ch - '0');
-            if (d > 9 || (fracs < 0 ? ++ints > max_ints : ++fracs > int8_t(decimals))) return ParseResult::bad_number;
+            if (d > 9 || (fracs < 0 ? ++ints > max_ints : ++fracs > int8_t(decimals))) return kNotANumber;
         } else {  // the end: the missing fraction digits as zeros, through the same multiply
-            if (!ints || !fracs) return ParseResult::bad_number;  // "", ".5", "1."
+            if (!ints || !fracs) return kNotANumber;  // "", ".5", "1."
             if (fracs < 0) fracs = 0;
             if (fracs++ >= int8_t(decimals)) break;
         }
         v = ten_times_plus(v, d);
     }
-    out = v;
-    return ParseResult::ok;
+    return v;
 }
 
 ParseResult parse_param(ParamId id, const char* text, int32_t& raw) {
@@ -215,9 +214,8 @@ ParseResult parse_param(ParamId id, const char* text, int32_t& raw) {
         raw = i;
         return ParseResult::ok;
     }
-    uint32_t v;
-    const ParseResult r = parse_decimal(text, kDecimals, v);
-    if (r != ParseResult::ok) return r;
+    const uint32_t v = parse_decimal(text, kDecimals);
+    if (not_a_number(v)) return ParseResult::bad_number;
     // (every min is >= 0: a saturated v, negative as int32_t, is out of range too)
     if (!param_in_range(id, int32_t(v))) return ParseResult::out_of_range;
     raw = int32_t(v);

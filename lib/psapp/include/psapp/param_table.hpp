@@ -51,8 +51,18 @@ const char* parse_result_text(ParseResult r);
 
 // Digits [ '.' digits ] -> the number in units of 10^-decimals ("1.25", 3 -> 1250): at most `decimals`
 // fraction and 10 - decimals integer digits, no sign, no exponent; a value beyond 32 bits saturates (out
-// of every range). bad_number or ok; `v` written only when ok.
-ParseResult parse_decimal(const char* text, uint8_t decimals, uint32_t& v);
+// of every range), or kNotANumber. (In registers: no memory that the caller reads back.)
+constexpr uint32_t kNotANumber = 0xFF000000;  // above the saturated maximum, 0x18FFFFFF * 10 + 9
+// its top byte alone tells it (one compare)
+inline bool not_a_number(uint32_t v) { return uint8_t(v >> 24) == uint8_t(kNotANumber >> 24); }
+uint32_t parse_decimal(const char* text, uint8_t decimals);
+// The same as bad_number or ok, `v` written only when ok.
+inline ParseResult parse_decimal(const char* text, uint8_t decimals, uint32_t& v) {
+    const uint32_t n = parse_decimal(text, decimals);
+    if (not_a_number(n)) return ParseResult::bad_number;
+    v = n;
+    return ParseResult::ok;
+}
 // "1.25" -> 1250; enumerations by name. Range-checked. Nothing written on error.
 ParseResult parse_param(ParamId id, const char* text, int32_t& raw);
 // The text of an enumeration's value where it is (in flash on the AVR): its choice, "?" if it is none
