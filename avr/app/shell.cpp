@@ -310,9 +310,7 @@ void run(Shell& sh, char* s) {
             a = b;
             // fall through: the value
         case c_mode: return set_param(id, a);
-        case c_status:
-            start_job(sh, j_status);  // in pieces, the first in this pass
-            return job_step(sh);
+        case c_status: return start_job(sh, j_status);  // in pieces, from the next pass on
         case c_save:
             // "ok saved ..." follows when the record is written and verified (shell_service)
             if (!store_save_begin(control_params())) err(Err::busy);
