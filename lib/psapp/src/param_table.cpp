@@ -183,23 +183,27 @@ const char* parse_result_text(ParseResult r) { return word_at(kParseText, uint8_
 
 uint32_t parse_decimal(const char* text, uint8_t decimals) {
     uint32_t v = 0;
-    uint8_t ints = 0;
-    int8_t fracs = -1;  // -1 before the point, then the fraction digits (no separate flag: one register)
-    const uint8_t max_ints = uint8_t(10 - decimals);
+    // -1 - (integer digits) before the point, then the fraction digits: one register for both
+    int8_t place = -1;
     for (;;) {
         uint8_t d = 0;
         if (const char ch = *text) {
             ++text;
-            if (ch == '.' && fracs < 0 && ints) {
-                fracs = 0;
+            if (ch == '.' && place < -1) {
+                place = 0;
                 continue;
             }
             d = uint8_t(ch - '0');
-            if (d > 9 || (fracs < 0 ? ++ints > max_ints : ++fracs > int8_t(decimals))) return kNotANumber;
+            if (d > 9) return kNotANumber;
+            if (place < 0) {
+                if (uint8_t(decimals - --place) > 11) return kNotANumber;  // 10 - decimals integer digits
+            } else if (++place > int8_t(decimals)) {
+                return kNotANumber;
+            }
         } else {  // the end: the missing fraction digits as zeros, through the same multiply
-            if (!ints || !fracs) return kNotANumber;  // "", ".5", "1."
-            if (fracs < 0) fracs = 0;
-            if (fracs++ >= int8_t(decimals)) break;
+            if (place == -1 || place == 0) return kNotANumber;  // "", ".5", "1."
+            if (place < 0) place = 0;
+            if (place++ >= int8_t(decimals)) break;
         }
         v = ten_times_plus(v, d);
     }
