@@ -147,15 +147,19 @@ void put_value(const Shell& sh, const Sample& s, uint8_t i) {
 // A data line from the step control_take_sample() gave (docs/protocol.md): n, w, y, m, e in mV, mode,
 // saturation as label:value pairs (Arduino Serial Plotter, <= 8). Never delays control: dropped while
 // the shell answers or when it does not fit, written whole or not at all (false: dropped).
-const char kDataLabels[] PROGMEM = "n:\0,w:\0,y:\0,m:\0,e:\0,mode:\0,sat:";
-const uint8_t kDataValues[] PROGMEM = {v_n, v_w, v_y, v_m, v_e, v_mode, v_sat};
+// Each pair's label, its NUL, and its value's index (a byte: v_w is 0).
+const char kDataLine[] PROGMEM = "n:\0" "\x04" ",w:\0" "\x00" ",y:\0" "\x01" ",m:\0" "\x02" ",e:\0" "\x0B"
+                                 ",mode:\0" "\x0C" ",sat:\0" "\x03";
+static_assert(v_n == 4 && v_w == 0 && v_y == 1 && v_m == 2 && v_e == 11 && v_mode == 12 && v_sat == 3,
+              "kDataLine's indices");
+constexpr uint8_t kDataPairs = 7;
 bool data_line(Shell& sh) {
     // a reply being made or waiting (as the last pass left it, a save's too) has the TX buffer
     if (job() || sh.line_ready || store_busy() || uart_tx_free() < kDataLineMax) return false;
-    const char* label = kDataLabels;
-    for (uint8_t i = 0; i < sizeof kDataValues; ++i) {
-        label = line_P(label);
-        put_value(sh, sh.last, pgm_read_byte(&kDataValues[i]));
+    const char* p = kDataLine;
+    for (uint8_t i = kDataPairs; i; --i) {
+        p = line_P(p);
+        put_value(sh, sh.last, pgm_read_byte(p++));
     }
     line_end();
     return true;
