@@ -59,7 +59,8 @@ static_assert(offsetof(Shell, log_left) == offsetof(Shell, log_every) + 2 &&
 Job job() { return Job(GPIOR2); }
 void set_job(Job j) { GPIOR2 = j; }
 
-const char kIdent[] PROGMEM = "ok " PSCONTROL_IDENT;  // `version` and the greeting
+// `version`, and the greeting with " ready" after its NUL (line_P returns where that starts)
+const char kIdent[] PROGMEM = "ok " PSCONTROL_IDENT "\0 ready";
 
 // Commands, in Cmd order; "\0"-separated in flash.
 enum Cmd : uint8_t { c_get, c_set, c_mode, c_status, c_save, c_load, c_defaults, c_events, c_log, c_version,
@@ -72,7 +73,7 @@ const uint8_t kArgs[c_none + 1] PROGMEM = {0x01, 0x22, 0x11, 0, 0, 0, 0, 0, 0x12
 void ok() { line_P(PSTR("ok")); }
 
 // "ok pscontrol <version> p<protocol> <chip>": `version` and the greeting
-void ident() { line_P(kIdent); }
+const char* ident() { return line_P(kIdent); }
 
 void err(Err code) {
     line_err(uint8_t(code));
@@ -389,8 +390,7 @@ bool shell_save_for_panel() {
 #endif
 
 void shell_init() {
-    ident();
-    line_P(PSTR(" ready"));
+    line_P(ident());  // " ready"
     line_end();  // queued; it goes out once interrupts are on
 }
 
