@@ -278,7 +278,8 @@ void replace(bool load) {
     if (load) {
         const uint8_t slot = uint8_t(st.newest);
         event(EventKind::loaded, slot);
-        return slot_reply(PSTR(" loaded slot="), slot, st.seq[slot]);
+        // (slot 0 or 1: two loads, no index arithmetic)
+        return slot_reply(PSTR(" loaded slot="), slot, slot ? st.seq[1] : st.seq[0]);
     }
     event(EventKind::defaults);
     ok();
