@@ -46,6 +46,14 @@ const Row kRows[kParamCount] PSC_FLASH = {
 // id < kParamCount (param_table.hpp); not inlined: the address arithmetic once, not in every accessor
 __attribute__((noinline, pure)) const Row& row(ParamId id) { return kRows[uint8_t(id)]; }
 uint8_t first_choice(ParamId id) { return psc_flash_byte(&row(id).choices); }
+// An enumeration's max, its last choice: 8 bits (on the AVR the low byte alone is read: little-endian)
+uint8_t last_choice(ParamId id) {
+#if defined(__AVR__)
+    return psc_flash_byte(&row(id).max);
+#else
+    return uint8_t(psc_flash_dword(&row(id).max));
+#endif
+}
 
 // v * 10 + d, saturating above every maximum (no 32-bit overflow, whatever the digits)
 uint32_t ten_times_plus(uint32_t v, uint8_t d) {
@@ -212,7 +220,7 @@ uint32_t parse_decimal(const char* text, uint8_t decimals) {
 
 ParseResult parse_param(ParamId id, const char* text, int32_t& raw) {
     if (const uint8_t c = first_choice(id)) {
-        const uint8_t max = uint8_t(param_max(id));  // an enumeration's choices: 8 bits
+        const uint8_t max = last_choice(id);
         const uint8_t i = find_word(text, word_at(kWords, c), uint8_t(max + 1));
         if (i > max) return ParseResult::unknown_choice;
         raw = i;
