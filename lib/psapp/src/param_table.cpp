@@ -202,14 +202,14 @@ uint32_t parse_decimal(const char* text, uint8_t decimals) {
                 continue;
             }
             d = uint8_t(ch - '0');
-            if (d > 9) return kNotANumber;
+            if (d > 9) return v | kNotANumber;
             if (place < 0) {
-                if (uint8_t(decimals - --place) > 11) return kNotANumber;  // 10 - decimals integer digits
+                if (uint8_t(decimals - --place) > 11) return v | kNotANumber;  // > 10 - decimals integers
             } else if (++place > int8_t(decimals)) {
-                return kNotANumber;
+                return v | kNotANumber;
             }
         } else {  // the end: the missing fraction digits as zeros, through the same multiply
-            if (place == -1 || place == 0) return kNotANumber;  // "", ".5", "1."
+            if (place == -1 || place == 0) return v | kNotANumber;  // "", "1."
             if (place < 0) place = 0;
             if (place++ >= int8_t(decimals)) break;
         }

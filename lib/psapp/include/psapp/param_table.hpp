@@ -51,7 +51,8 @@ const char* parse_result_text(ParseResult r);
 
 // Digits [ '.' digits ] -> the number in units of 10^-decimals ("1.25", 3 -> 1250): at most `decimals`
 // fraction and 10 - decimals integer digits, no sign, no exponent; a value beyond 32 bits saturates (out
-// of every range), or kNotANumber. (In registers: no memory that the caller reads back.)
+// of every range); for text that is no such number, a value with kNotANumber's top byte (the rest is
+// whatever the digits made: one instruction). In registers: no memory that the caller reads back.
 constexpr uint32_t kNotANumber = 0xFF000000;  // above the saturated maximum, 0x18FFFFFF * 10 + 9
 // its top byte alone tells it (one compare)
 inline bool not_a_number(uint32_t v) { return uint8_t(v >> 24) == uint8_t(kNotANumber >> 24); }
