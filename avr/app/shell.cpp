@@ -375,9 +375,10 @@ __attribute__((noinline)) void receive(Shell& sh) {
 }  // namespace
 
 void put_param_value(ParamId id) {
-    const int32_t v = control_params().get(id);
-    if (const char* choice = choice_word(id, v)) line_P(choice);
-    else line_fixed(uint32_t(v), kDecimals);  // every range starts at 0 or above
+    // the value read after the table's lookup (fewer registers kept across the call): an enumeration's
+    // choice is word v from its first
+    if (const char* first = choice_word(id, 0)) line_P(word_at(first, uint8_t(control_params().get(id))));
+    else line_fixed(uint32_t(control_params().get(id)), kDecimals);  // every range starts at 0 or above
 }
 
 const Sample& shell_sample() { return g_shell.last; }
