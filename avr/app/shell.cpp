@@ -375,9 +375,8 @@ __attribute__((noinline)) void receive(Shell& sh) {
 }  // namespace
 
 void put_param_value(ParamId id) {
-    // the value read after the table's lookup (fewer registers kept across the call): an enumeration's
-    // choice is word v from its first
-    if (const char* first = choice_word(id, 0)) line_P(word_at(first, uint8_t(control_params().get(id))));
+    // the value read after the table's lookup (fewer registers kept across the call)
+    if (const uint8_t c = first_choice(id)) line_P(param_word(uint8_t(c + control_params().get(id))));
     else line_fixed(uint32_t(control_params().get(id)), kDecimals);  // every range starts at 0 or above
 }
 

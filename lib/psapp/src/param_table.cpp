@@ -45,7 +45,6 @@ const Row kRows[kParamCount] PSC_FLASH = {
 
 // id < kParamCount (param_table.hpp); not inlined: the address arithmetic once, not in every accessor
 __attribute__((noinline, pure)) const Row& row(ParamId id) { return kRows[uint8_t(id)]; }
-uint8_t first_choice(ParamId id) { return psc_flash_byte(&row(id).choices); }
 // An enumeration's max, its last choice: 8 bits (on the AVR the low byte alone is read: little-endian)
 uint8_t last_choice(ParamId id) {
 #if defined(__AVR__)
@@ -139,7 +138,9 @@ uint8_t find_word(const char* word, const char* list, uint8_t n) {
     return i;
 }
 
-const char* param_name(ParamId id) { return word_at(kWords, uint8_t(id)); }
+const char* param_word(uint8_t i) { return word_at(kWords, i); }
+const char* param_name(ParamId id) { return param_word(uint8_t(id)); }
+uint8_t first_choice(ParamId id) { return psc_flash_byte(&row(id).choices); }
 bool param_is_enum(ParamId id) { return first_choice(id) != 0; }
 int32_t param_min(ParamId id) { return psc_flash_byte(&row(id).min); }
 int32_t param_max(ParamId id) { return int32_t(psc_flash_dword(&row(id).max)); }

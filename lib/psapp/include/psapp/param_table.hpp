@@ -21,6 +21,10 @@ constexpr uint8_t kDecimals = 3;  // every decimal parameter has three places
 // Every `id` given to these functions must be < kParamCount.
 // (pure: a field param_info() reads and nobody uses is not read at all)
 __attribute__((pure)) const char* param_name(ParamId id);  // in flash on the AVR (print it with line_P)
+// The table's words by index (in flash on the AVR): the names in ParamId order, then the choices
+__attribute__((pure)) const char* param_word(uint8_t i);
+// An enumeration's first choice as its word index (its value v is word first_choice + v); 0: a decimal
+__attribute__((pure)) uint8_t first_choice(ParamId id);
 __attribute__((pure)) bool param_is_enum(ParamId id);
 __attribute__((pure)) int32_t param_min(ParamId id);
 __attribute__((pure)) int32_t param_max(ParamId id);
