@@ -375,7 +375,9 @@ __attribute__((noinline)) void receive(Shell& sh) {
 }  // namespace
 
 void put_param_value(ParamId id) {
-    // the value read after the table's lookup (fewer registers kept across the call)
+    // the value read after the table's lookup (fewer registers kept across the call); an enumeration's
+    // value is always one of its choices here (`set`, the panel, a loaded record, the defaults: all
+    // range-checked), so no "?" case as in choice_word()
     if (const uint8_t c = first_choice(id)) line_P(param_word(uint8_t(c + control_params().get(id))));
     else line_fixed(uint32_t(control_params().get(id)), kDecimals);  // every range starts at 0 or above
 }

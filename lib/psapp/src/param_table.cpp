@@ -238,13 +238,7 @@ ParseResult parse_param(ParamId id, const char* text, int32_t& raw) {
 const char* choice_word(ParamId id, int32_t raw) {
     const uint8_t c = first_choice(id);
     if (!c) return nullptr;
-#if defined(__AVR__)
-    // the firmware holds in-range values only (`set`, the panel, a loaded record and the defaults are all
-    // checked against the table), so no "?" test here (20 B)
-    return word_at(kWords, uint8_t(c + raw));
-#else
     return word_at(kWords, uint32_t(raw) <= uint32_t(param_max(id)) ? uint8_t(c + raw) : kNoChoice);
-#endif
 }
 
 uint8_t format_param(ParamId id, int32_t raw, char* buf) {

@@ -70,9 +70,9 @@ inline ParseResult parse_decimal(const char* text, uint8_t decimals, uint32_t& v
 }
 // "1.25" -> 1250; enumerations by name. Range-checked. Nothing written on error.
 ParseResult parse_param(ParamId id, const char* text, int32_t& raw);
-// The text of an enumeration's value where it is (in flash on the AVR): its choice, "?" if it is none
-// (on the host; the firmware, whose values are all range-checked, gives raw within the range);
-// nullptr for a decimal parameter.
+// The text of an enumeration's value where it is (in flash on the AVR): its choice, "?" if it is none;
+// nullptr for a decimal parameter. (The firmware, whose values are all range-checked, prints
+// param_word(first_choice(id) + v) instead: shell.cpp.)
 const char* choice_word(ParamId id, int32_t raw);
 // raw -> "1.250" / "ps"; returns the length written (buf >= 16 bytes).
 uint8_t format_param(ParamId id, int32_t raw, char* buf);
