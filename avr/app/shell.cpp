@@ -1,5 +1,6 @@
 #include "shell.hpp"
 
+#include <avr/io.h>
 #include <avr/pgmspace.h>
 
 #include <stddef.h>
@@ -39,7 +40,6 @@ struct Shell {
     uint8_t len;
     uint8_t line_err;  // Err of the line being received (the first fault; a lost byte wins), 0: none
     bool line_ready;   // a whole line waits in `in` for room to answer
-    Job job;
     uint8_t job_n;     // j_get: parameters done; j_status: pieces done; j_count: entries counted (0: none)
     uint16_t log_every;    // `log every N` (0: off)
     uint16_t log_left;     // steps to the next data line, counted down (0: off: one test for both)
@@ -50,9 +50,17 @@ struct Shell {
     Sample last;       // the latest control step (status, data lines)
     Sample status;     // the step `status` shows, taken at its first piece
 } g_shell;
+static_assert(offsetof(Shell, log_left) == offsetof(Shell, log_every) + 2 &&
+                  offsetof(Shell, log_dropped) == offsetof(Shell, log_every) + 4,
+              "shell_service reaches the three from &log_every");
 
+// The reply in progress is kept in GPIOR2, which nothing else in the application uses: IN/OUT take 2 B
+// where LDS/STS take 4 (7 places, 14 B). Every reset clears it: the shell starts with j_none.
+Job job() { return Job(GPIOR2); }
+void set_job(Job j) { GPIOR2 = j; }
 
-const char kIdent[] PROGMEM = " " PSCONTROL_IDENT;  // `version` and the greeting
+// `version`, and the greeting with " ready" after its NUL (line_P returns where that starts)
+const char kIdent[] PROGMEM = "ok " PSCONTROL_IDENT "\0 ready";
 
 // Commands, in Cmd order; "\0"-separated in flash.
 enum Cmd : uint8_t { c_get, c_set, c_mode, c_status, c_save, c_load, c_defaults, c_events, c_log, c_version,
@@ -65,10 +73,7 @@ const uint8_t kArgs[c_none + 1] PROGMEM = {0x01, 0x22, 0x11, 0, 0, 0, 0, 0, 0x12
 void ok() { line_P(PSTR("ok")); }
 
 // "ok pscontrol <version> p<protocol> <chip>": `version` and the greeting
-void ident() {
-    ok();
-    line_P(kIdent);
-}
+const char* ident() { return line_P(kIdent); }
 
 void err(Err code) {
     line_err(uint8_t(code));
@@ -142,21 +147,23 @@ void put_value(const Shell& sh, const Sample& s, uint8_t i) {
 
 // A data line from the step control_take_sample() gave (docs/protocol.md): n, w, y, m, e in mV, mode,
 // saturation as label:value pairs (Arduino Serial Plotter, <= 8). Never delays control: dropped while
-// the shell answers or when it does not fit, written whole or not at all.
-const char kDataLabels[] PROGMEM = "n:\0,w:\0,y:\0,m:\0,e:\0,mode:\0,sat:";
-const uint8_t kDataValues[] PROGMEM = {v_n, v_w, v_y, v_m, v_e, v_mode, v_sat};
-void data_line(Shell& sh) {
+// the shell answers or when it does not fit, written whole or not at all (false: dropped).
+// Each pair's label, its NUL, and its value's index (a byte: v_w is 0).
+const char kDataLine[] PROGMEM = "n:\0" "\x04" ",w:\0" "\x00" ",y:\0" "\x01" ",m:\0" "\x02" ",e:\0" "\x0B"
+                                 ",mode:\0" "\x0C" ",sat:\0" "\x03";
+static_assert(v_n == 4 && v_w == 0 && v_y == 1 && v_m == 2 && v_e == 11 && v_mode == 12 && v_sat == 3,
+              "kDataLine's indices");
+constexpr uint8_t kDataPairs = 7;
+bool data_line(Shell& sh) {
     // a reply being made or waiting (as the last pass left it, a save's too) has the TX buffer
-    if (sh.job || sh.line_ready || store_busy() || uart_tx_free() < kDataLineMax) {
-        ++sh.log_dropped;
-        return;
-    }
-    const char* label = kDataLabels;
-    for (uint8_t i = 0; i < sizeof kDataValues; ++i) {
-        label = line_P(label);
-        put_value(sh, sh.last, pgm_read_byte(&kDataValues[i]));
+    if (job() || sh.line_ready || store_busy() || uart_tx_free() < kDataLineMax) return false;
+    const char* p = kDataLine;
+    for (uint8_t i = kDataPairs; i; --i) {
+        p = line_P(p);
+        put_value(sh, sh.last, pgm_read_byte(p++));
     }
     line_end();
+    return true;
 }
 
 // status, a number a pass (11 pieces): "ok mode=manual w=5000 y=5000 m=5000 sat=-1 n=4294967295
@@ -187,9 +194,9 @@ void event_line(const Event& e) {
 }
 
 // job_n is 0 at the start: it is reset as each job ends (2 places, not the 4 that start one)
-void start_job(Shell& sh, Job j) { sh.job = j; }
+void start_job(Shell&, Job j) { set_job(j); }
 void end_job(Shell& sh) {
-    sh.job = j_none;
+    set_job(j_none);
     sh.job_n = 0;
 }
 
@@ -205,7 +212,7 @@ void job_step(Shell& sh) {
     Event e;
     const uint8_t n = sh.job_n++;  // the piece this pass makes, counted here for every job
     uint8_t pieces;
-    switch (sh.job) {
+    switch (job()) {
         case j_get:
             put_param(ParamId(n));
             pieces = kParamCount;
@@ -241,16 +248,17 @@ void log_command(Shell& sh, const char* a, const char* b) {
     if (w > 2 || (b ? w != 2 : w == 2)) return err(Err::unknown_choice);  // N with `every` only
     uint16_t every = w;
     if (b) {
-        uint32_t n;  // (in memory for parse_decimal: kept apart from `every`, which stays in registers)
-        const ParseResult r = parse_decimal(b, 0, n);
-        if (r != ParseResult::ok) return err(Err(r));
+        const uint32_t n = parse_decimal(b, 0);
+        if (not_a_number(n)) return err(Err::bad_number);
         if (n > 10000) return err(Err::out_of_range);
         every = uint16_t(n);
     }
-    sh.log_every = sh.log_left = every;
+    uint16_t* log = &sh.log_every;  // and log_left after it (LDD/STD, as in shell_service)
+    asm("" : "+z"(log));
+    log[0] = log[1] = every;
     ok();
     line_P(PSTR(" log every="));
-    line_u16(sh.log_every);
+    line_u16(every);
     line_end();
 }
 
@@ -270,7 +278,8 @@ void replace(bool load) {
     if (load) {
         const uint8_t slot = uint8_t(st.newest);
         event(EventKind::loaded, slot);
-        return slot_reply(PSTR(" loaded slot="), slot, st.seq[slot]);
+        // (slot 0 or 1: two loads, no index arithmetic)
+        return slot_reply(PSTR(" loaded slot="), slot, slot ? st.seq[1] : st.seq[0]);
     }
     event(EventKind::defaults);
     ok();
@@ -307,9 +316,7 @@ void run(Shell& sh, char* s) {
             a = b;
             // fall through: the value
         case c_mode: return set_param(id, a);
-        case c_status:
-            start_job(sh, j_status);  // in pieces, the first in this pass
-            return job_step(sh);
+        case c_status: return start_job(sh, j_status);  // in pieces, from the next pass on
         case c_save:
             // "ok saved ..." follows when the record is written and verified (shell_service)
             if (!store_save_begin(control_params())) err(Err::busy);
@@ -368,9 +375,11 @@ __attribute__((noinline)) void receive(Shell& sh) {
 }  // namespace
 
 void put_param_value(ParamId id) {
-    const int32_t v = control_params().get(id);
-    if (const char* choice = choice_word(id, v)) line_P(choice);
-    else line_fixed(uint32_t(v), kDecimals);  // every range starts at 0 or above
+    // the value read after the table's lookup (fewer registers kept across the call); an enumeration's
+    // value is always one of its choices here (`set`, the panel, a loaded record, the defaults: all
+    // range-checked), so no "?" case as in choice_word()
+    if (const uint8_t c = first_choice(id)) line_P(param_word(uint8_t(c + control_params().get(id))));
+    else line_fixed(uint32_t(control_params().get(id)), kDecimals);  // every range starts at 0 or above
 }
 
 const Sample& shell_sample() { return g_shell.last; }
@@ -384,8 +393,7 @@ bool shell_save_for_panel() {
 #endif
 
 void shell_init() {
-    ident();
-    line_P(PSTR(" ready"));
+    line_P(ident());  // " ready"
     line_end();  // queued; it goes out once interrupts are on
 }
 
@@ -394,15 +402,21 @@ void shell_init() {
 void shell_service() {
     Shell& sh = g_shell;
     // the step control_service() just made (it runs first in the main loop), as a data line if due
-    if (control_take_sample(sh.last) && sh.log_left && !--sh.log_left) {
-        sh.log_left = sh.log_every;
-        data_line(sh);
+    if (control_take_sample(sh.last)) {
+        // log_every, log_left, log_dropped through a pointer (LDD/STD: 2 B, LDS/STS: 4; 20 B in all)
+        uint16_t* every = &sh.log_every;
+        asm("" : "+z"(every));
+        uint16_t& left = every[1];
+        if (left && !--left) {
+            left = *every;
+            if (!data_line(sh)) ++every[2];  // log_dropped
+        }
     }
     receive(sh);
     // One answer (or piece of one) a pass, started only when a whole reply fits (replies are never cut);
     // while one waits or is being made (a save's too), data lines are dropped so that the TX buffer
     // drains (<= 33 ms at 38400 baud) and nothing comes between a reply's pieces.
-    if (sh.job) {
+    if (job()) {
         job_step(sh);
     } else if (uart_tx_free() >= kLineMax + 2) {
         // a save is carried on only while its reply would fit, and answered as it ends (the panel's too:

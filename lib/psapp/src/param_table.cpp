@@ -45,7 +45,14 @@ const Row kRows[kParamCount] PSC_FLASH = {
 
 // id < kParamCount (param_table.hpp); not inlined: the address arithmetic once, not in every accessor
 __attribute__((noinline, pure)) const Row& row(ParamId id) { return kRows[uint8_t(id)]; }
-uint8_t first_choice(ParamId id) { return psc_flash_byte(&row(id).choices); }
+// An enumeration's max, its last choice: 8 bits (on the AVR the low byte alone is read: little-endian)
+uint8_t last_choice(ParamId id) {
+#if defined(__AVR__)
+    return psc_flash_byte(&row(id).max);
+#else
+    return uint8_t(psc_flash_dword(&row(id).max));
+#endif
+}
 
 // v * 10 + d, saturating above every maximum (no 32-bit overflow, whatever the digits)
 uint32_t ten_times_plus(uint32_t v, uint8_t d) {
@@ -131,7 +138,9 @@ uint8_t find_word(const char* word, const char* list, uint8_t n) {
     return i;
 }
 
-const char* param_name(ParamId id) { return word_at(kWords, uint8_t(id)); }
+const char* param_word(uint8_t i) { return word_at(kWords, i); }
+const char* param_name(ParamId id) { return param_word(uint8_t(id)); }
+uint8_t first_choice(ParamId id) { return psc_flash_byte(&row(id).choices); }
 bool param_is_enum(ParamId id) { return first_choice(id) != 0; }
 int32_t param_min(ParamId id) { return psc_flash_byte(&row(id).min); }
 int32_t param_max(ParamId id) { return int32_t(psc_flash_dword(&row(id).max)); }
@@ -181,43 +190,45 @@ bool find_param(const char* name, ParamId& id) {
 
 const char* parse_result_text(ParseResult r) { return word_at(kParseText, uint8_t(r)); }
 
-ParseResult parse_decimal(const char* text, uint8_t decimals, uint32_t& out) {
+uint32_t parse_decimal(const char* text, uint8_t decimals) {
     uint32_t v = 0;
-    uint8_t ints = 0;
-    int8_t fracs = -1;  // -1 before the point, then the fraction digits (no separate flag: one register)
-    const uint8_t max_ints = uint8_t(10 - decimals);
+    // -1 - (integer digits) before the point, then the fraction digits: one register for both
+    int8_t place = -1;
     for (;;) {
         uint8_t d = 0;
         if (const char ch = *text) {
             ++text;
-            if (ch == '.' && fracs < 0 && ints) {
-                fracs = 0;
+            if (ch == '.' && place < -1) {
+                place = 0;
                 continue;
             }
             d = uint8_t(ch - '0');
-            if (d > 9 || (fracs < 0 ? ++ints > max_ints : ++fracs > int8_t(decimals))) return ParseResult::bad_number;
+            if (d > 9) return v | kNotANumber;
+            if (place < 0) {
+                if (uint8_t(decimals - --place) > 11) return v | kNotANumber;  // > 10 - decimals integers
+            } else if (++place > int8_t(decimals)) {
+                return v | kNotANumber;
+            }
         } else {  // the end: the missing fraction digits as zeros, through the same multiply
-            if (!ints || !fracs) return ParseResult::bad_number;  // "", ".5", "1."
-            if (fracs < 0) fracs = 0;
-            if (fracs++ >= int8_t(decimals)) break;
+            if (place == -1 || place == 0) return v | kNotANumber;  // "", "1."
+            if (place < 0) place = 0;
+            if (place++ >= int8_t(decimals)) break;
         }
         v = ten_times_plus(v, d);
     }
-    out = v;
-    return ParseResult::ok;
+    return v;
 }
 
 ParseResult parse_param(ParamId id, const char* text, int32_t& raw) {
     if (const uint8_t c = first_choice(id)) {
-        const uint8_t max = uint8_t(param_max(id));  // an enumeration's choices: 8 bits
+        const uint8_t max = last_choice(id);
         const uint8_t i = find_word(text, word_at(kWords, c), uint8_t(max + 1));
         if (i > max) return ParseResult::unknown_choice;
         raw = i;
         return ParseResult::ok;
     }
-    uint32_t v;
-    const ParseResult r = parse_decimal(text, kDecimals, v);
-    if (r != ParseResult::ok) return r;
+    const uint32_t v = parse_decimal(text, kDecimals);
+    if (not_a_number(v)) return ParseResult::bad_number;
     // (every min is >= 0: a saturated v, negative as int32_t, is out of range too)
     if (!param_in_range(id, int32_t(v))) return ParseResult::out_of_range;
     raw = int32_t(v);

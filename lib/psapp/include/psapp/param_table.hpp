@@ -21,6 +21,10 @@ constexpr uint8_t kDecimals = 3;  // every decimal parameter has three places
 // Every `id` given to these functions must be < kParamCount.
 // (pure: a field param_info() reads and nobody uses is not read at all)
 __attribute__((pure)) const char* param_name(ParamId id);  // in flash on the AVR (print it with line_P)
+// The table's words by index (in flash on the AVR): the names in ParamId order, then the choices
+__attribute__((pure)) const char* param_word(uint8_t i);
+// An enumeration's first choice as its word index (its value v is word first_choice + v); 0: a decimal
+__attribute__((pure)) uint8_t first_choice(ParamId id);
 __attribute__((pure)) bool param_is_enum(ParamId id);
 __attribute__((pure)) int32_t param_min(ParamId id);
 __attribute__((pure)) int32_t param_max(ParamId id);
@@ -51,12 +55,24 @@ const char* parse_result_text(ParseResult r);
 
 // Digits [ '.' digits ] -> the number in units of 10^-decimals ("1.25", 3 -> 1250): at most `decimals`
 // fraction and 10 - decimals integer digits, no sign, no exponent; a value beyond 32 bits saturates (out
-// of every range). bad_number or ok; `v` written only when ok.
-ParseResult parse_decimal(const char* text, uint8_t decimals, uint32_t& v);
+// of every range); for text that is no such number, a value with kNotANumber's top byte (the rest is
+// whatever the digits made: one instruction). In registers: no memory that the caller reads back.
+constexpr uint32_t kNotANumber = 0xFF000000;  // above the saturated maximum, 0x18FFFFFF * 10 + 9
+// its top byte alone tells it (one compare)
+inline bool not_a_number(uint32_t v) { return uint8_t(v >> 24) == uint8_t(kNotANumber >> 24); }
+uint32_t parse_decimal(const char* text, uint8_t decimals);
+// The same as bad_number or ok, `v` written only when ok.
+inline ParseResult parse_decimal(const char* text, uint8_t decimals, uint32_t& v) {
+    const uint32_t n = parse_decimal(text, decimals);
+    if (not_a_number(n)) return ParseResult::bad_number;
+    v = n;
+    return ParseResult::ok;
+}
 // "1.25" -> 1250; enumerations by name. Range-checked. Nothing written on error.
 ParseResult parse_param(ParamId id, const char* text, int32_t& raw);
 // The text of an enumeration's value where it is (in flash on the AVR): its choice, "?" if it is none;
-// nullptr for a decimal parameter.
+// nullptr for a decimal parameter. (The firmware, whose values are all range-checked, prints
+// param_word(first_choice(id) + v) instead: shell.cpp.)
 const char* choice_word(ParamId id, int32_t raw);
 // raw -> "1.250" / "ps"; returns the length written (buf >= 16 bytes).
 uint8_t format_param(ParamId id, int32_t raw, char* buf);
