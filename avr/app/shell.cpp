@@ -6,6 +6,7 @@
 #include <stddef.h>
 
 #include "../drivers/bootloader.hpp"
+#include "../drivers/flags.hpp"
 #include "../drivers/reset_cause.hpp"
 #include "../drivers/uart.hpp"
 #include "control.hpp"
@@ -39,7 +40,6 @@ struct Shell {
     char in[kInputMax + 1];
     uint8_t len;
     uint8_t line_err;  // Err of the line being received (the first fault; a lost byte wins), 0: none
-    bool line_ready;   // a whole line waits in `in` for room to answer
     uint8_t job_n;     // j_get: parameters done; j_status: pieces done; j_count: entries counted (0: none)
     uint16_t log_every;    // `log every N` (0: off)
     uint16_t log_left;     // steps to the next data line, counted down (0: off: one test for both)
@@ -156,7 +156,7 @@ static_assert(v_n == 4 && v_w == 0 && v_y == 1 && v_m == 2 && v_e == 11 && v_mod
 constexpr uint8_t kDataPairs = 7;
 bool data_line(Shell& sh) {
     // a reply being made or waiting (as the last pass left it, a save's too) has the TX buffer
-    if (job() || sh.line_ready || store_busy() || uart_tx_free() < kDataLineMax) return false;
+    if (job() || flags::test(flags::kLineReady) || store_busy() || uart_tx_free() < kDataLineMax) return false;
     const char* p = kDataLine;
     for (uint8_t i = kDataPairs; i; --i) {
         p = line_P(p);
@@ -349,10 +349,10 @@ void run(Shell& sh, char* s) {
 __attribute__((noinline)) void receive(Shell& sh) {
     uint8_t len = sh.len, fault = sh.line_err;  // in registers while the bytes come (uart_get is a call)
     char c;
-    while (!sh.line_ready && uart_get(c)) {
+    while (!flags::test(flags::kLineReady) && uart_get(c)) {
         if (c == '\n' || c == '\r') {
             if (!(len | fault)) continue;  // an empty line (also the LF of CR LF) is ignored
-            sh.line_ready = true;
+            flags::set(flags::kLineReady);  // a whole line waits in `in` for room to answer
             c = 0;  // stored below as the line's NUL (len then counts it: reset with the line)
         } else if (c == kUartLost) {
             fault = uint8_t(Err::input_lost);
@@ -437,11 +437,11 @@ void shell_service() {
 #endif
             if (!written) return err(Err::save_failed);
             slot_reply(PSTR(" saved slot="), slot, seq);
-        } else if (sh.line_ready) {
+        } else if (flags::test(flags::kLineReady)) {
             if (sh.line_err) err(Err(sh.line_err));
             else run(sh, sh.in);
             sh.len = sh.line_err = 0;
-            sh.line_ready = false;
+            flags::clear(flags::kLineReady);
         }
     }
 }

@@ -10,6 +10,7 @@ namespace flags {
 constexpr uint8_t kSampleReady = 0;  // sampler: a reading waits for the main loop (set by the ADC interrupt)
 constexpr uint8_t kReadPot = 1;      // sampler: each sample also converts the potentiometer
 constexpr uint8_t kStepFresh = 2;    // control: the last step is not taken yet (main loop only)
+constexpr uint8_t kLineReady = 3;    // shell: a whole line waits to be answered (main loop only)
 
 inline bool test(uint8_t bit) { return GPIOR0 & (1 << bit); }
 inline void set(uint8_t bit) { GPIOR0 |= uint8_t(1 << bit); }
