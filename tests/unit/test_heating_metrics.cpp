@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "heating_metrics.hpp"
+#include "report.hpp"
 
 using namespace psstudy;
 
@@ -62,4 +63,20 @@ TEST(HeatingMetrics, CoolingRecoveryFromTheDip) {
     EXPECT_NEAR(f.rise_s, 50 * std::log(10.0), 2 * kDt);  // 90 % of the dip back
     EXPECT_NEAR(f.overshoot_C, 0.4 - 5 * std::exp(-300.0 / 50), 0.01);
     EXPECT_NEAR(f.iae_Cs, 5 * 50, 60);  // the dip's area, less the bump's
+}
+
+TEST(HeatingMetrics, SettledMeansSteadyNearTheSetValueWithTheOutputActing) {
+    auto outcome = [](double y_end, double m_end) {
+        Outcome o;
+        o.run.test = {"up", {TestKind::step_up, kEvent, kLength, 30, 40, 0}};
+        o.trace = trace(30, [&](double t) { return t < 200 ? 35.0 : y_end; }, 0);
+        for (auto& s : o.trace) s.m_V = s.t_s > 700 ? m_end + (m_end > 0 && m_end < 5 ? 0.01 * std::sin(s.t_s) : 0) : 2.0;
+        o.completed = true;
+        o.figures = test_figures(o.trace, o.run.test.window);
+        return o;
+    };
+    EXPECT_TRUE(settled(outcome(40.2, 3.1)));    // near w, output acting
+    EXPECT_FALSE(settled(outcome(36.5, 3.1)));   // 3.5 C off
+    EXPECT_FALSE(settled(outcome(39.5, 0.0)));   // the output stuck at 0 %
+    EXPECT_FALSE(settled(outcome(39.5, 5.0)));   // ... or at 100 %
 }

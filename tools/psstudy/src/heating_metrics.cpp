@@ -27,6 +27,10 @@ TestFigures test_figures(const std::vector<TraceSample>& trace, const TestWindow
         if (s.t_s >= tail) lo = std::min(lo, s.y_C), hi = std::max(hi, s.y_C), tail_sum += s.y_C, ++tail_n;
         else if (s.t_s >= tail - kTailS) lo0 = std::min(lo0, s.y_C), hi0 = std::max(hi0, s.y_C);
         if (!std::isnan(s.m_V)) {
+            if (s.t_s >= tail) {
+                f.m_tail_lo_V = std::isnan(f.m_tail_lo_V) ? s.m_V : std::min(f.m_tail_lo_V, s.m_V);
+                f.m_tail_hi_V = std::isnan(f.m_tail_hi_V) ? s.m_V : std::max(f.m_tail_hi_V, s.m_V);
+            }
             if (!std::isnan(prev_m)) f.travel_pct += std::fabs(s.m_V - prev_m) * 20.0;
             prev_m = s.m_V;
         }

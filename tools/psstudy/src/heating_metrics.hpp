@@ -2,6 +2,7 @@
 // overshoot, rise time, time to stay within +-0.5 C, the steady oscillation over the last 5 minutes,
 // IAE and the output's travel. Temperatures in C, times in s from the test's event.
 #pragma once
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,7 @@ struct TestFigures {
     double osc_C = 0;        // (max - min) / 2 of y over the window's last 5 minutes
     double osc_before_C = 0; // the same over the 5 minutes before them (growing or dying out?)
     double mean_tail_C = 0;  // the mean of y over the last 5 minutes
+    double m_tail_lo_V = NAN, m_tail_hi_V = NAN;  // the output's range over the last 5 minutes
     double iae_Cs = 0;       // integral of |w - y| over the window
     double travel_pct = 0;   // sum of |changes| of the output, in % duty (5 V = 100 %)
 };

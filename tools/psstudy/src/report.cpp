@@ -38,8 +38,9 @@ std::string progress_summary(const Outcome& o) {
 
 bool settled(const Outcome& o) {
     const TestFigures& f = o.figures;
-    const double off = std::fabs(f.mean_tail_C - o.run.test.window.to_C) + f.osc_C;  // the farthest sample, about
-    return o.completed && off <= 2.5 && f.osc_C <= 1.5 * f.osc_before_C + 0.1;
+    const bool pinned = !(f.m_tail_hi_V > f.m_tail_lo_V) && (f.m_tail_lo_V <= 0.0 || f.m_tail_lo_V >= 5.0);
+    return o.completed && std::fabs(f.mean_tail_C - o.run.test.window.to_C) <= 3.0 &&
+           f.osc_C <= 1.5 * f.osc_before_C + 0.1 && !pinned;
 }
 
 void write_report(const std::string& dir, const Identified& id, const std::string& tune_text,

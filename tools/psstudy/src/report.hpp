@@ -20,10 +20,12 @@ struct Outcome {
 };
 
 std::string progress_summary(const Outcome& o);
-// Settled, CTest's check whichever law wins: the run ends in a bounded regime around the set value, every
-// sample of the last 5 minutes within +-2.5 C of it and the oscillation there not growing (at most 1.5 x
-// that of the 5 minutes before, + 0.1 C). Not the +-0.5 C band: Bengtsson's Ziegler-Nichols laws keep
-// oscillating by about 1 C (his Fig. 9), and so they do here; the band is a result in the tables.
+// Settled, CTest's check whichever law wins: the run ends in a steady regime near the set value. Over the
+// last 5 minutes: the mean within +-3 C of the set value, the oscillation not growing (at most 1.5 x that
+// of the 5 minutes before, + 0.1 C), and the output not pinned at one limit (a loop that stopped acting,
+// as a stale ADC once made one). Not the +-0.5 C band: the Ziegler-Nichols PID laws keep oscillating, and
+// the bilinear PID ends in a period-2 cycle between the output limits (docs/heating.md); the band is a
+// result in the tables.
 bool settled(const Outcome& o);
 
 void write_report(const std::string& dir, const Identified& id, const std::string& tune_text,
