@@ -4,6 +4,8 @@
 # as told.
 # Usage (socat ... EXEC:"bash fake_board.sh BEHAVIOUR LOG"):
 #   deaf-log-off  the first `log off` is lost (no reply, the data lines go on); the rest answered
+#   late-log-off  the first `log off` answered 2.6 s late (after psctl's 2 s timeout), and `set m 0.000`
+#                 refused (err 2): a late reply must not be taken for a later command's
 #   gaps          data lines with the sample index jumping (3 lines lost after every 10th)
 #   chatter       a line of text every 50 ms, whatever was asked; no replies
 #   chatter-data  a data line every 50 ms, whatever was asked; no replies
@@ -47,8 +49,10 @@ while :; do
     "log on") logging=1; echo "ok log every=1" ;;
     "log off")
         if [ "$behaviour" = deaf-log-off ] && [ "$lost_log_off" = 0 ]; then lost_log_off=1; continue; fi
+        if [ "$behaviour" = late-log-off ] && [ "$lost_log_off" = 0 ]; then lost_log_off=1; sleep 2.6; fi
         logging=0; echo "ok log every=0" ;;
     "mode "*) mode=${line#mode }; echo "ok mode=$mode" ;;
+    "set m 0.000") if [ "$behaviour" = late-log-off ]; then echo "err 2"; else m=0.000; echo "ok m=$m"; fi ;;
     "set m "*) m=${line#set m }; echo "ok m=$m" ;;
     "set "*) echo "ok ${line#set }" ;;
     *) echo "err 4" ;;  # unknown command

@@ -246,8 +246,20 @@ restore)
     rc=0; timeout 30 "$psctl" --port "$work/fake" step --from 0.5 --to 3 --settle 0.5 --duration 1 --csv "$work/s.csv" \
         >"$work/out.txt" 2>&1 || rc=$?
     [ "$rc" -eq 0 ] || fail "step, a lost log off: exit status $rc: $(cat "$work/out.txt")"
-    tail -4 "$work/fake.log" | tr '\n' ' ' | grep -q "^log off log off mode auto set m 0.000 $" ||
+    # (the reply owed to the first: psctl resyncs with `version` before the next command)
+    tail -5 "$work/fake.log" | tr '\n' ' ' | grep -q "^log off version log off mode auto set m 0.000 $" ||
         fail "step did not restore after a lost log off: $(tr '\n' ' ' <"$work/fake.log")"
+    stop_fake
+    # the first `log off` answered after psctl gave up on it, and the board refusing `set m 0.000`: the late
+    # reply is dropped (not taken for the repeated log off's, which would shift every reply after it and
+    # leave the refusal unread), so psctl reports the refused restore
+    start_fake late-log-off
+    rc=0; timeout 30 "$psctl" --port "$work/fake" step --from 0.5 --to 3 --settle 0.5 --duration 1 --csv "$work/s.csv" \
+        >"$work/out.txt" 2>&1 || rc=$?
+    [ "$rc" -ne 0 ] || fail "step, a late log off and a refused set m: exit status 0: $(cat "$work/out.txt")"
+    grep -q "'set m 0.000': out of range" "$work/out.txt" || fail "the refused restore: $(cat "$work/out.txt")"
+    tail -5 "$work/fake.log" | tr '\n' ' ' | grep -q "^log off version log off mode auto set m 0.000 $" ||
+        fail "step did not resync after a late log off: $(tr '\n' ' ' <"$work/fake.log")"
     [ "$(wc -l <"$work/s.csv")" -ge 10 ] || fail "step CSV: $(wc -l <"$work/s.csv") lines"
     stop_fake
     start_fake deaf-log-off

@@ -105,10 +105,26 @@ std::string Device::reply_line(const std::string& what) {
 }
 
 std::string Device::command(const std::string& line) {
+    if (reply_owed_) resync();
     port_.write(line + "\n", timeout_s_);
+    reply_owed_ = true;  // until its reply is read (a timeout or Ctrl-C leaves it owed)
     const std::string r = reply_line(line);
+    reply_owed_ = false;
     if (r.rfind("err", 0) == 0) throw DeviceRefused("'" + line + "': " + error_text(r));
     return r.size() > 3 ? r.substr(3) : "";
+}
+
+void Device::resync() {
+    // The reply to an earlier command did not come in time (a timeout, Ctrl-C): it may still come, and must
+    // not be taken for the next command's (an `err` would then be pinned on the wrong command, and the
+    // last reply left over). `version`'s reply is unlike any other: read up to it, dropping the rest.
+    port_.write("version\n", timeout_s_);
+    for (int dropped = 0; dropped < 4; ++dropped)
+        if (reply_line("version").rfind("ok pscontrol", 0) == 0) {
+            reply_owed_ = false;
+            return;
+        }
+    throw LinkError(port_.path() + ": replies out of step (more than 3 replies nobody asked for before 'version')");
 }
 
 std::vector<std::string> Device::events() {

@@ -50,6 +50,8 @@ public:
 
 private:
     std::string reply_line(const std::string& what);
+    void resync();              // before a command, when an earlier one's reply never came
+    bool reply_owed_ = false;
     SerialPort port_;
     double timeout_s_;
     std::function<void(const DataLine&)> sink_;
