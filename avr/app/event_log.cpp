@@ -10,12 +10,11 @@ constexpr uint8_t kQueue = 8;
 static_assert(kEventRingEntries * kEventEntrySize == 256, "8-bit offsets into the ring");
 
 // Every event has its place by its seq: the queue holds seqs oldest .. next.seq - 1 (already in their
-// EEPROM form), the ring entry seq % 32 the 32 before them. While `writing`, the writer copies
-// the oldest queued entry into the ring; it leaves the queue when that write has finished.
+// EEPROM form), the ring entry seq % 32 the 32 before them. The writer copies the oldest queued entry
+// into the ring; it leaves the queue when that write has finished (the writer increments `oldest`).
 struct EventLog {
     Event next;      // the next event's seq and sample index: event() fills in kind and arg
     uint8_t oldest;  // the oldest queued seq's low byte: the queue and the listing's window are < 256 long
-    bool writing;
     uint16_t lost;
     uint8_t list_seq;  // the next seq to list, its low byte (as `oldest`)
     uint8_t queue[kQueue * kEventEntrySize];
@@ -41,6 +40,7 @@ void events_init() {
     uint16_t next = 0;
     uint8_t offset = 0;
     do {
+        asm("" : "+r"(offset));  // the loop ends at the offset's wrap-around, no counter of its own (8 B)
         Event e;
         uint8_t* const b = reinterpret_cast<uint8_t*>(&e);  // read and decoded in place
         read_entry(offset, b);
@@ -67,16 +67,17 @@ void event(EventKind kind, uint8_t arg) {
     ++l.next.seq;
 }
 
+// event(kind, 0) as LDI and RJMP (the compiler makes it a call and a return)
+__attribute__((naked, noinline)) void event(EventKind) {
+    void (*const with_arg)(EventKind, uint8_t) = event;
+    asm volatile("ldi r22, 0\n\trjmp %x0" ::"i"(with_arg));
+}
+
 void events_service() {
     EventLog& l = g_log;
-    if (!l.writing) {
-        const uint8_t offset = ring_offset(l.oldest);
-        if (queued_count(l)) l.writing = ee_begin(kEventRingAddress + offset, queued(l, offset), kEventEntrySize);
-        return;
-    }
-    if (!ee_service()) return;
-    l.writing = false;
-    ++l.oldest;
+    const uint8_t offset = ring_offset(l.oldest);
+    // refused while a write runs, this entry's own too: the entry is written once
+    if (queued_count(l)) ee_begin(kEventRingAddress + offset, queued(l, offset), kEventEntrySize, l.oldest);
 }
 
 void events_note_sample(uint32_t n) {

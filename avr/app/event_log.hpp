@@ -7,12 +7,13 @@
 #include "psapp/eeprom_layout.hpp"
 
 void events_init();                                    // reads the ring: continues its sequence
-void event(pscontrol::EventKind kind, uint8_t arg = 0);
+void event(pscontrol::EventKind kind, uint8_t arg);
+void event(pscontrol::EventKind kind);  // arg 0: one LDI here, not at each of the callers
 // The source of the events that follow, ORed into their arg: pscontrol::kEventFromPanel while the panel
 // changes the state (control_set logs the change itself), 0 (the shell, the firmware) again after it.
 extern uint8_t g_event_source;
 void events_note_sample(uint32_t n);  // the sample index events are stamped with
-void events_service();                                 // starts the next EEPROM write when the writer is idle
+void events_service();  // starts the next EEPROM write when the writer is idle (ee_service() writes it)
 uint16_t events_lost();                                // RAM queue overflowed before they were persisted
 
 // Listing: events_list_begin(), then events_list_next() until false.

@@ -15,6 +15,7 @@
 #include "../drivers/uart.hpp"
 #include "../drivers/watchdog.hpp"
 #include "control.hpp"
+#include "ee_writer.hpp"
 #include "event_log.hpp"
 #if PSC_PANEL
 #include "panel.hpp"
@@ -69,8 +70,9 @@ __attribute__((OS_main)) int main() {
         shell_service();  // after control: a new step's data line goes out in the same pass
         events_service();
 #if PSC_PANEL
-        panel_service();  // last: a step of the LCD and buttons (<= one number printed) per pass
+        panel_service();  // a step of the LCD and buttons (<= one number printed) per pass
 #endif
+        ee_service();  // a byte of the store's or the event log's EEPROM write
         // Idle until the next interrupt (tick, ADC, UART); the tick wakes us at least every millisecond.
 #if PSC_PANEL
         // Not when a sample came while the pass ran: the panel's step makes the pass after the sampling

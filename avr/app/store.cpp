@@ -5,7 +5,7 @@
 using namespace pscontrol;
 
 namespace {
-enum class Save : uint8_t { idle, pending, writing };
+enum class Save : uint8_t { idle, pending, writing, written };  // the writer moves writing -> written
 struct Store {
     uint8_t record[kRecordSize];  // the record being saved; else the slot being checked
     Save state;
@@ -65,12 +65,13 @@ bool store_busy() { return g_store.state != Save::idle; }
 
 bool store_service(bool& ok, uint8_t& slot, uint16_t& seq) {
     Store& s = g_store;
-    if (s.state == Save::idle) return false;
     if (s.state == Save::pending) {
-        if (!ee_begin(slot_address(s.slot), s.record, kRecordSize)) return false;  // the event log writes
-        s.state = Save::writing;
+        // refused while the event log writes
+        if (ee_begin(slot_address(s.slot), s.record, kRecordSize, reinterpret_cast<uint8_t&>(s.state)))
+            s.state = Save::writing;
+        return false;
     }
-    if (!ee_service()) return false;
+    if (s.state != Save::written) return false;
     s.state = Save::idle;
     // read back: the newest valid record must now be this save's (its seq is new: only the slot written
     // can hold it)

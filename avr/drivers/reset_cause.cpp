@@ -9,7 +9,6 @@ using pscontrol::EventKind;
 
 namespace {
 uint8_t g_flags __attribute__((section(".noinit")));
-EventKind g_kind __attribute__((section(".noinit")));
 
 // A reset we asked for is no fault; of the MCUSR flags the datasheet's order (power-on sets them all).
 // Lowest priority first, each later flag overriding: SBRC/LDI pairs, no branches (in assembler: the
@@ -39,15 +38,14 @@ static_assert((BOOT_REQUESTED & (BOOT_REQUESTED - 1)) == 0, "one bit");
 
 extern "C" void read_reset_cause() __attribute__((naked, used, section(".init3")));
 extern "C" void read_reset_cause() {
-    // MCUSR is never 0 after a hardware reset unless the bootloader cleared it (then GPIOR0 holds the flags)
-    uint8_t f = MCUSR;  // read once (a volatile register)
-    if (!f) f = GPIOR0;
+    // Either MCUSR or GPIOR0 holds the flags: a hardware reset sets a flag in MCUSR and clears GPIOR0,
+    // and the bootloader, when it ran, has cleared MCUSR and set GPIOR0. ORed: no branch (2 B)
+    const uint8_t f = uint8_t(MCUSR | GPIOR0);
     MCUSR = 0;
     GPIOR0 = 0;  // from here on it holds the application's flags (drivers/flags.hpp)
     watchdog_set(kWatchdogOff);
     g_flags = f;
-    g_kind = decode(f);
+    GPIOR2 = uint8_t(decode(f));  // reset_kind()
 }
 
 uint8_t reset_flags() { return g_flags; }
-EventKind reset_kind() { return g_kind; }

@@ -9,6 +9,7 @@
 
 #include "../board/board_map.hpp"
 #include "adc.hpp"
+#include "uart.hpp"
 
 namespace setup_detail {
 struct RegWrite {
@@ -31,7 +32,7 @@ inline void drivers_setup() {
         // (psboot.S): not written (4 B)
         {PSC_REG(UCSR0A), 1 << U2X0},
         {PSC_REG(UBRR0L), 25},
-        {PSC_REG(UCSR0B), (1 << RXEN0) | (1 << TXEN0) | (1 << RXCIE0)},
+        {PSC_REG(UCSR0B), kUartUcsr0b},
         // PWM (pwm.hpp): PB1 output, low (PORTB is 0 from reset) while OC1A is disconnected; mode 7, /8
         {PSC_REG(DDRB), 1 << board::kPwmPortBBit},
         {PSC_REG(TCCR1A), (1 << WGM11) | (1 << WGM10)},

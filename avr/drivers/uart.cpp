@@ -2,18 +2,23 @@
 
 #include <avr/interrupt.h>
 #include <avr/io.h>
+#include <stddef.h>
 
 
 namespace {
 constexpr uint8_t kRxSize = 32;
 constexpr uint8_t kTxSize = 128;  // powers of two
-volatile uint8_t g_rx[kRxSize], g_tx[kTxSize];
-volatile uint8_t g_rx_head, g_rx_tail, g_tx_head, g_tx_tail;
+volatile uint8_t g_rx[kRxSize];
+volatile uint8_t g_rx_head, g_rx_tail;
 volatile uint16_t g_rx_dropped;
-uint16_t g_tx_dropped;  // main loop only: no interrupt queues bytes
+struct Tx {
+    volatile uint8_t tail, head;
+    uint16_t dropped;  // main loop only: no interrupt queues bytes
+    volatile uint8_t buf[kTxSize];
+} g_tx;
 
 uint8_t tx_next(uint8_t i) { return uint8_t((i + 1) & (kTxSize - 1)); }
-void tx_start() { UCSR0B |= 1 << UDRIE0; }
+void tx_start() { UCSR0B = kUartUcsr0b | (1 << UDRIE0); }
 }  // namespace
 
 // The two interrupts are written in assembly: each saves only the registers it uses and SREG, where the
@@ -79,7 +84,7 @@ ISR(USART_RX_vect, ISR_NAKED) {
         : "memory");
 }
 
-// In C: if (tail == head) UCSR0B &= ~(1 << UDRIE0); else { UDR0 = tx[tail]; tail = (tail + 1) % 128; }
+// In C: if (tail == head) UCSR0B = kUartUcsr0b; else { UDR0 = tx[tail]; tail = (tail + 1) % 128; }
 ISR(USART_UDRE_vect, ISR_NAKED) {
     asm volatile(
         "push r24\n\t"
@@ -91,8 +96,7 @@ ISR(USART_UDRE_vect, ISR_NAKED) {
         "lds r24, %[head]\n\t"
         "cp r30, r24\n\t"
         "brne 1f\n\t"
-        "lds r24, %[ucsrb]\n\t"     // empty: off until uart_write queues more
-        "andi r24, %[no_udrie]\n\t"
+        "ldi r24, %[no_udrie]\n\t"  // empty: off until uart_put queues more
         "sts %[ucsrb], r24\n\t"
         "rjmp 2f\n"
         "1:\n\t"
@@ -112,8 +116,8 @@ ISR(USART_UDRE_vect, ISR_NAKED) {
         "out __SREG__, r24\n\t"
         "pop r24\n\t"
         "reti" ::[udr] "n"(_SFR_MEM_ADDR(UDR0)),
-        [ucsrb] "n"(_SFR_MEM_ADDR(UCSR0B)), [no_udrie] "n"(uint8_t(~(1 << UDRIE0))),
-        [head] "i"(&g_tx_head), [tail] "i"(&g_tx_tail), [buf] "i"(g_tx), [mask] "n"(kTxSize - 1)
+        [ucsrb] "n"(_SFR_MEM_ADDR(UCSR0B)), [no_udrie] "n"(kUartUcsr0b),
+        [head] "i"(&g_tx.head), [tail] "i"(&g_tx.tail), [buf] "i"(g_tx.buf), [mask] "n"(kTxSize - 1)
         : "memory");
 }
 
@@ -125,35 +129,61 @@ bool uart_get(char& c) {
     return true;
 }
 
-uint8_t uart_tx_free() { return uint8_t((g_tx_tail - g_tx_head - 1) & (kTxSize - 1)); }
+uint8_t uart_tx_free() { return uint8_t((g_tx.tail - g_tx.head - 1) & (kTxSize - 1)); }
 
-bool uart_put(char c) {
-    const uint8_t head = g_tx_head, next = tx_next(head);
-    if (next == g_tx_tail) {
-        ++g_tx_dropped;
-        return false;
-    }
-    g_tx[head] = uint8_t(c);
-    g_tx_head = next;
-    tx_start();
-    return true;
+// In assembly: the compiler takes Y for the buffer's pointer and saves it (8 B more). In C:
+//   next = (head + 1) % 128; if (next == tail) ++dropped; else { buf[head] = c; head = next; tx_start(); }
+__attribute__((noinline)) void uart_put(char c) {
+    static_assert(offsetof(Tx, tail) == 0, "ld for the tail");
+    register char r24 asm("r24") = c;  // the argument's register, free on the full path
+    asm volatile(
+        "ldi r30, lo8(%[tx])\n\t"
+        "ldi r31, hi8(%[tx])\n\t"
+        "ldd r18, Z+%[head]\n\t"
+        "mov r25, r18\n\t"
+        "inc r25\n\t"
+        "andi r25, %[mask]\n\t"  // next
+        "ld r19, Z\n\t"
+        "cp r25, r19\n\t"
+        "breq 1f\n\t"
+        "mov r26, r18\n\t"
+        "ldi r27, 0\n\t"
+        "subi r26, lo8(-(%[buf]))\n\t"
+        "sbci r27, hi8(-(%[buf]))\n\t"
+        "st X, %[c]\n\t"           // the byte first, then the head: the interrupt never sends it unwritten
+        "std Z+%[head], r25\n\t"
+        "ldi r25, %[on]\n\t"       // tx_start()
+        "sts %[ucsrb], r25\n\t"
+        "rjmp 2f\n"
+        "1:\n\t"
+        "ldd r24, Z+%[dropped]\n\t"
+        "ldd r25, Z+%[dropped]+1\n\t"
+        "adiw r24, 1\n\t"
+        "std Z+%[dropped]+1, r25\n\t"
+        "std Z+%[dropped], r24\n"
+        "2:"
+        : [c] "+r"(r24)
+        : [tx] "i"(&g_tx), [buf] "i"(g_tx.buf), [head] "n"(offsetof(Tx, head)),
+          [dropped] "n"(offsetof(Tx, dropped)), [mask] "n"(kTxSize - 1),
+          [ucsrb] "n"(_SFR_MEM_ADDR(UCSR0B)), [on] "n"(kUartUcsr0b | (1 << UDRIE0))
+        : "r18", "r19", "r25", "r26", "r27", "r30", "r31", "memory");
 }
 
 // The bytes go into the free slots first and the head moves once at the end, so the UDRE interrupt
 // never sees a byte not written yet, and a string that does not fit leaves nothing queued (what it wrote
 // into free slots is never sent). The tail only moves on meanwhile, freeing more room.
 bool uart_write(const char* s) {
-    const uint8_t tail = g_tx_tail;
-    uint8_t h = g_tx_head;
+    const uint8_t tail = g_tx.tail;
+    uint8_t h = g_tx.head;
     for (; *s; ++s) {
-        g_tx[h] = uint8_t(*s);
+        g_tx.buf[h] = uint8_t(*s);
         h = tx_next(h);
         if (h == tail) {
-            ++g_tx_dropped;
+            ++g_tx.dropped;
             return false;
         }
     }
-    g_tx_head = h;
+    g_tx.head = h;
     tx_start();
     return true;
 }
@@ -165,4 +195,4 @@ uint16_t uart_rx_dropped() {  // main loop: interrupts on
     return v;
 }
 
-uint16_t uart_tx_dropped() { return g_tx_dropped; }
+uint16_t uart_tx_dropped() { return g_tx.dropped; }

@@ -3,12 +3,15 @@
 // full TX buffer refuses it, and both are counted. The calls other than uart_init are for the main loop
 // (interrupts on).
 #pragma once
+#include <avr/io.h>
 #include <stdint.h>
 
-// Configured by drivers_setup() (setup.hpp).
+// Configured by drivers_setup() (setup.hpp). UCSR0B is only ever written whole (one STS, no read
+// first): this, with UDRIE0 while bytes wait to be sent.
+constexpr uint8_t kUartUcsr0b = (1 << RXEN0) | (1 << TXEN0) | (1 << RXCIE0);
 constexpr char kUartLost = 0;       // from uart_get: one or more received bytes were dropped here
 bool uart_get(char& c);             // false: nothing received
-bool uart_put(char c);              // false: TX buffer full (dropped, counted)
+void uart_put(char c);              // dropped (and counted) if the TX buffer is full
 uint8_t uart_tx_free();             // bytes that fit in the TX buffer now
 bool uart_write(const char* s);     // all or nothing: false (and nothing queued) if it does not fit
 uint16_t uart_rx_dropped();

@@ -118,7 +118,18 @@ void encode_event(const Event& e, uint8_t out[kEventEntrySize]) {
     const uint8_t* from = reinterpret_cast<const uint8_t*>(&e);
     uint8_t x = kEventCheck;
     uint8_t n = kEventEntrySize - 1;
-    asm volatile(PSC_COPY_CHECKED "\n\tst %a[to], %[x]" : PSC_COPY_OPERANDS : : "memory");
+    // from in Z and put back (sbiw): the event log keeps its pointer to the event there; Y would be saved
+    asm volatile(
+        "1: ld __tmp_reg__, Z+\n\t"
+        "st %a[to]+, __tmp_reg__\n\t"
+        "eor %[x], __tmp_reg__\n\t"
+        "dec %[n]\n\t"
+        "brne 1b\n\t"
+        "st %a[to], %[x]\n\t"
+        "sbiw r30, %[n7]"
+        : [to] "+x"(to), [x] "+r"(x), [n] "+r"(n)
+        : [from] "z"(from), [n7] "n"(kEventEntrySize - 1)
+        : "memory");
 #else
     out[kEventEntrySize - 1] = copy_checked(out, reinterpret_cast<const uint8_t*>(&e));
 #endif
