@@ -41,9 +41,7 @@ ParamSet boot_params() {
     ParamSet p;
     StoreState st;
     const bool loaded = store_load(p, st);
-    uint8_t bad = 0;
-    for (uint8_t i = 0; i < 2; ++i)
-        if (st.slot[i] != RecordStatus::ok && st.slot[i] != RecordStatus::blank) bad |= uint8_t(1 << i);
+    const uint8_t bad = st.bad;
     if (bad) event(EventKind::eeprom_corrupt, bad);
     else if (!loaded) event(EventKind::eeprom_blank);
     if (!loaded) default_params(p);

@@ -20,24 +20,27 @@ Store& store() {
     return *s;
 }
 
-// Both slots' status and sequence numbers, each slot read into the record buffer (no ParamSet copy);
-// returns the newest record's sequence number (0 on an EEPROM without a valid record).
+// Both slots' verdicts (the bad ones as bits) and sequence numbers, each slot read into the record buffer
+// (no ParamSet copy); returns the newest record's sequence number (0 on an EEPROM without a valid record).
 uint16_t scan(StoreState& st) {
     uint8_t* const r = store().record;
     int8_t newest = -1;
     uint16_t newest_seq = 0;
+    uint8_t bad = 0;
     for (uint8_t i = 0; i < 2; ++i) {
         const bool blank = ee_read(slot_address(i), r, kRecordSize) == 0xFF;
         const RecordStatus status = check_record(r, blank);
         const uint16_t seq = record_seq(r);
-        st.slot[i] = status;
-        st.seq[i] = seq;
+        bad = uint8_t(bad >> 1);  // slot 0's bit moves to bit 0 as slot 1's comes in at bit 1
+        if (status != RecordStatus::ok && status != RecordStatus::blank) bad |= 2;
         if (status == RecordStatus::ok && (newest < 0 || seq_newer(seq, newest_seq))) {  // newest_slot()
             newest = int8_t(i);
             newest_seq = seq;
+            st.seq[i] = seq;
         }
     }
     st.newest = newest;
+    st.bad = bad;
     return newest_seq;
 }
 }  // namespace

@@ -7,8 +7,8 @@
 #include "psapp/eeprom_layout.hpp"
 
 struct StoreState {
-    pscontrol::RecordStatus slot[2];
-    uint16_t seq[2];  // meaningful for the valid slots only
+    uint8_t bad;      // bit i: slot i neither valid nor blank (a torn save, an older layout, garbage)
+    uint16_t seq[2];  // seq[newest] only (the newest record's sequence number)
     int8_t newest;    // -1: no valid record
 };
 

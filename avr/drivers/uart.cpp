@@ -63,14 +63,13 @@ ISR(USART_RX_vect, ISR_NAKED) {
         "brne 3f\n\t"
         "ldi r25, 0x7F\n"
         "3:\n\t"
-        "mov r24, r30\n\t"
         "ldi r31, 0\n\t"
         "subi r30, lo8(-(%[buf]))\n\t"
         "sbci r31, hi8(-(%[buf]))\n\t"
-        "st Z, r25\n\t"
-        "inc r24\n\t"
-        "andi r24, %[mask]\n\t"
-        "sts %[head], r24\n"
+        "st Z+, r25\n\t"
+        "subi r30, lo8(%[buf])\n\t"  // head + 1 from Z's low byte (the size divides 256)
+        "andi r30, %[mask]\n\t"
+        "sts %[head], r30\n"
         "9:\n\t"
         "pop r31\n\t"
         "pop r30\n\t"
@@ -100,15 +99,14 @@ ISR(USART_UDRE_vect, ISR_NAKED) {
         "sts %[ucsrb], r24\n\t"
         "rjmp 2f\n"
         "1:\n\t"
-        "mov r24, r30\n\t"
         "ldi r31, 0\n\t"
         "subi r30, lo8(-(%[buf]))\n\t"
         "sbci r31, hi8(-(%[buf]))\n\t"
-        "ld r30, Z\n\t"
-        "sts %[udr], r30\n\t"
-        "inc r24\n\t"
-        "andi r24, %[mask]\n\t"
-        "sts %[tail], r24\n"
+        "ld r24, Z+\n\t"
+        "sts %[udr], r24\n\t"
+        "subi r30, lo8(%[buf])\n\t"  // tail + 1 from Z's low byte (the size divides 256)
+        "andi r30, %[mask]\n\t"
+        "sts %[tail], r30\n"
         "2:\n\t"
         "pop r31\n\t"
         "pop r30\n\t"
@@ -132,27 +130,26 @@ bool uart_get(char& c) {
 uint8_t uart_tx_free() { return uint8_t((g_tx.tail - g_tx.head - 1) & (kTxSize - 1)); }
 
 // In assembly: the compiler takes Y for the buffer's pointer and saves it (8 B more). In C:
-//   next = (head + 1) % 128; if (next == tail) ++dropped; else { buf[head] = c; head = next; tx_start(); }
+//   buf[head] = c;  // the slot at head is free even when the buffer is full (one is always kept free)
+//   next = (head + 1) % 128; if (next == tail) ++dropped; else { head = next; tx_start(); }
 __attribute__((noinline)) void uart_put(char c) {
     static_assert(offsetof(Tx, tail) == 0, "ld for the tail");
     register char r24 asm("r24") = c;  // the argument's register, free on the full path
     asm volatile(
         "ldi r30, lo8(%[tx])\n\t"
         "ldi r31, hi8(%[tx])\n\t"
-        "ldd r18, Z+%[head]\n\t"
-        "mov r25, r18\n\t"
-        "inc r25\n\t"
-        "andi r25, %[mask]\n\t"  // next
-        "ld r19, Z\n\t"
-        "cp r25, r19\n\t"
-        "breq 1f\n\t"
-        "mov r26, r18\n\t"
+        "ldd r26, Z+%[head]\n\t"
         "ldi r27, 0\n\t"
         "subi r26, lo8(-(%[buf]))\n\t"
         "sbci r27, hi8(-(%[buf]))\n\t"
-        "st X, %[c]\n\t"           // the byte first, then the head: the interrupt never sends it unwritten
-        "std Z+%[head], r25\n\t"
-        "ldi r25, %[on]\n\t"       // tx_start()
+        "st X+, %[c]\n\t"             // the byte first, then the head: the interrupt never sends it unwritten
+        "subi r26, lo8(%[buf])\n\t"   // next, from X's low byte (the size divides 256)
+        "andi r26, %[mask]\n\t"
+        "ld r25, Z\n\t"
+        "cp r26, r25\n\t"
+        "breq 1f\n\t"
+        "std Z+%[head], r26\n\t"
+        "ldi r25, %[on]\n\t"          // tx_start()
         "sts %[ucsrb], r25\n\t"
         "rjmp 2f\n"
         "1:\n\t"
@@ -166,7 +163,7 @@ __attribute__((noinline)) void uart_put(char c) {
         : [tx] "i"(&g_tx), [buf] "i"(g_tx.buf), [head] "n"(offsetof(Tx, head)),
           [dropped] "n"(offsetof(Tx, dropped)), [mask] "n"(kTxSize - 1),
           [ucsrb] "n"(_SFR_MEM_ADDR(UCSR0B)), [on] "n"(kUartUcsr0b | (1 << UDRIE0))
-        : "r18", "r19", "r25", "r26", "r27", "r30", "r31", "memory");
+        : "r25", "r26", "r27", "r30", "r31", "memory");
 }
 
 // The bytes go into the free slots first and the head moves once at the end, so the UDRE interrupt

@@ -96,20 +96,17 @@ namespace {
     "dec %[n]\n\t"                              \
     "brne 1b"
 #define PSC_COPY_OPERANDS [to] "+e"(to), [from] "+e"(from), [x] "+r"(x), [n] "+r"(n)
-#endif
-
-// Copies the 7 bytes before an entry's check byte and returns the check they give (one loop for both)
+#else
+// Copies the 7 bytes before an entry's check byte and returns the check they give (one loop for both;
+// the AVR's encode_event and decode_event have it in assembler)
 uint8_t copy_checked(uint8_t* to, const uint8_t* from) {
     uint8_t x = kEventCheck;
     uint8_t n = kEventEntrySize - 1;
-#if defined(__AVR__)
-    asm volatile(PSC_COPY_CHECKED : PSC_COPY_OPERANDS : : "memory");
-#else
     do x ^= (*to++ = *from++);
     while (--n);
-#endif
     return x;
 }
+#endif
 }  // namespace
 
 void encode_event(const Event& e, uint8_t out[kEventEntrySize]) {
@@ -137,11 +134,21 @@ void encode_event(const Event& e, uint8_t out[kEventEntrySize]) {
 
 // noinline: the firmware's boot scan and listing share one copy (smaller); `in` may be e's own bytes
 __attribute__((noinline)) bool decode_event(const uint8_t in[kEventEntrySize], Event& e) {
-    const uint8_t check = in[kEventEntrySize - 1], kind = in[2];
+    const uint8_t check = in[kEventEntrySize - 1], kind = in[2];  // read before the copy overwrites them
+#if defined(__AVR__)
+    // the top byte cleared through the pointer the copy leaves behind (4 B less)
+    uint8_t* to = reinterpret_cast<uint8_t*>(&e);
+    const uint8_t* from = in;
+    uint8_t x = kEventCheck;
+    uint8_t n = kEventEntrySize - 1;
+    asm volatile(PSC_COPY_CHECKED "\n\tst %a[to], __zero_reg__" : PSC_COPY_OPERANDS : : "memory");
+    return x == check && uint8_t(kind - 1) < uint8_t(EventKind::count) - 1;  // kind 1 .. count - 1
+#else
     uint8_t* const to = reinterpret_cast<uint8_t*>(&e);
     const bool ok = copy_checked(to, in) == check && kind != 0 && kind < uint8_t(EventKind::count);
     to[kEventEntrySize - 1] = 0;  // the sample index's top byte
     return ok;
+#endif
 }
 
 }  // namespace pscontrol
