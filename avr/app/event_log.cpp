@@ -35,7 +35,6 @@ void read_entry(uint8_t offset, uint8_t* b) { ee_read(kEventRingAddress + offset
 }  // namespace
 
 void events_init() {
-    EventLog& l = g_log;
     bool any = false;
     uint16_t next = 0;
     uint8_t offset = 0;
@@ -49,6 +48,7 @@ void events_init() {
         if (!any || int8_t(b[0] - uint8_t(next)) >= 0) next = uint16_t(e.seq + 1);
         any = true;
     } while ((offset += kEventEntrySize) != 0);
+    EventLog& l = log_by_pointer();  // after the loop's calls: no register pair kept across them
     l.next.seq = next;
     l.oldest = uint8_t(next);
 }
