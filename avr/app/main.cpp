@@ -15,6 +15,7 @@
 #include "../drivers/uart.hpp"
 #include "../drivers/watchdog.hpp"
 #include "control.hpp"
+#include "ee_writer.hpp"
 #include "event_log.hpp"
 #if PSC_PANEL
 #include "panel.hpp"
@@ -40,9 +41,7 @@ ParamSet boot_params() {
     ParamSet p;
     StoreState st;
     const bool loaded = store_load(p, st);
-    uint8_t bad = 0;
-    for (uint8_t i = 0; i < 2; ++i)
-        if (st.slot[i] != RecordStatus::ok && st.slot[i] != RecordStatus::blank) bad |= uint8_t(1 << i);
+    const uint8_t bad = st.bad;
     if (bad) event(EventKind::eeprom_corrupt, bad);
     else if (!loaded) event(EventKind::eeprom_blank);
     if (!loaded) default_params(p);
@@ -69,8 +68,9 @@ __attribute__((OS_main)) int main() {
         shell_service();  // after control: a new step's data line goes out in the same pass
         events_service();
 #if PSC_PANEL
-        panel_service();  // last: a step of the LCD and buttons (<= one number printed) per pass
+        panel_service();  // a step of the LCD and buttons (<= one number printed) per pass
 #endif
+        ee_service();  // a byte of the store's or the event log's EEPROM write
         // Idle until the next interrupt (tick, ADC, UART); the tick wakes us at least every millisecond.
 #if PSC_PANEL
         // Not when a sample came while the pass ran: the panel's step makes the pass after the sampling
