@@ -9,6 +9,7 @@ using pscontrol::EventKind;
 
 namespace {
 uint8_t g_flags __attribute__((section(".noinit")));
+EventKind g_kind __attribute__((section(".noinit")));  // not GPIOR2: the shell keeps its job there
 
 // A reset we asked for is no fault; of the MCUSR flags the datasheet's order (power-on sets them all).
 // Lowest priority first, each later flag overriding: SBRC/LDI pairs, no branches (in assembler: the
@@ -45,7 +46,8 @@ extern "C" void read_reset_cause() {
     GPIOR0 = 0;  // from here on it holds the application's flags (drivers/flags.hpp)
     watchdog_set(kWatchdogOff);
     g_flags = f;
-    GPIOR2 = uint8_t(decode(f));  // reset_kind()
+    g_kind = decode(f);
 }
 
 uint8_t reset_flags() { return g_flags; }
+EventKind reset_kind() { return g_kind; }

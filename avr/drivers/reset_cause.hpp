@@ -3,7 +3,6 @@
 // bootloader ran first it has cleared MCUSR and hands the flags over in GPIOR0, with its own bits
 // (bootloader/boot_layout.h).
 #pragma once
-#include <avr/io.h>
 #include <stdint.h>
 
 // MCUSR bits PORF 0, EXTRF 1, BORF 2, WDRF 3; BOOT_REQUESTED 0x40, BOOT_UPLOADED 0x80 from the bootloader
@@ -11,6 +10,6 @@ uint8_t reset_flags();
 
 #include "psapp/eeprom_layout.hpp"
 // The reset cause as the kind of its event (EventKind::reset_power_on ... bootloader; none if no flag
-// is set): the one decoding of the flags, for the event log and for `status`. Kept in GPIOR2, which
-// nothing else uses: IN/OUT (2 B), not LDS/STS (4 B).
-inline pscontrol::EventKind reset_kind() { return pscontrol::EventKind(GPIOR2); }
+// is set): the one decoding of the flags, for the event log and for `status`. (Not in GPIOR2, which
+// would save 6 B: the shell keeps its job there.)
+pscontrol::EventKind reset_kind();
