@@ -169,11 +169,13 @@ Status check_safe(const Coefficients& c) {
     // |a2| >= 2 puts a root outside. Test Recursion.JuryRuleAgreesWithNumericRootsForEverySmallIntegerPair.
     if (uint8_t(c.a1 + 1) > 2 || uint8_t(c.a2 + 1) > 2 || (c.a2 == 1 && c.a1)) return Status::unstable_recursion;
     // Headroom: |v| <= |a1| 2^26 + |a2| 2^26 + E (|b0| + |b1| + |b2|), the past outputs being clamped to
-    // +-1024 counts and the error to E = 1024 >> e_shift. kHeadroom already holds one 2^26; a second past
+    // +-1024 counts and the error to E = e_max = 1024 >> s. kHeadroom already holds one 2^26; a second past
     // output takes 2^26 / 1024 = 1.0 in Q16 at E = 1024. The room, at most kHeadroom << kEShiftMax < 2^26,
     // keeps every partial sum of the test from wrapping.
-    if (c.e_shift > kEShiftMax) return Status::coefficients_invalid;
-    const uint32_t room = (kHeadroom - (c.a1 && c.a2 ? uint32_t(kQ16One) : 0)) << c.e_shift;
+    uint8_t s = 0;
+    while (s < kEShiftMax && c.e_max != kSignalMax >> s) ++s;
+    if (c.e_max != kSignalMax >> s) return Status::coefficients_invalid;
+    const uint32_t room = (kHeadroom - (c.a1 && c.a2 ? uint32_t(kQ16One) : 0)) << s;
     uint32_t w = 0;
     const int32_t* b = &c.b0;  // b0, b1, b2 in a row
     for (uint8_t i = 3; i; --i, ++b) {
@@ -223,15 +225,15 @@ Status design(Algorithm a, const ControllerParams& p, Coefficients& out) {
     // Beyond the clamp the law is then saturated either way; within it, it is exact. s <= 4 (kEShiftMax):
     // K_P <= 30 < 2^5.
     // (shifts by one bit: a variable 32-bit shift is a loop on the AVR)
-    uint8_t shift = 0;
+    int16_t e_max = kSignalMax;
     uint32_t room = kHeadroom;
-    uint8_t kp_whole = uint8_t(uint32_t(t[0]) >> 24);  // floor(K_P / 2) (Q23), then floor(K_P / 2^(shift + 1))
+    uint8_t kp_whole = uint8_t(uint32_t(t[0]) >> 24);  // floor(K_P / 2) (Q23), then floor(K_P / 2^(s + 1))
     while (sum > room) {
         room <<= 1;
-        ++shift;
+        e_max >>= 1;
         if (!(kp_whole >>= 1)) return Status::gain_too_high;
     }
-    c.e_shift = shift;
+    c.e_max = e_max;
     c.a1 = a != Algorithm::bilinear_pid;
     c.a2 = int8_t(1 - c.a1);
     out = c;

@@ -5,7 +5,6 @@ namespace pscontrol {
 // After c_ changed (checked): the next sample re-tracks, so a parameter or algorithm change is bumpless.
 void Controller::installed(Algorithm a) {
     terms_ = uint8_t(2 + ((0x14 >> uint8_t(a)) & 1));  // euler_pid (2), bilinear_pid (4): only they have b2 (check())
-    e_max_ = int16_t(kSignalMax >> c_.e_shift);  // here, not in every update (a variable shift is a loop)
     alg_ = a;
     synced_ = 0;
 }
@@ -63,7 +62,7 @@ void Controller::reset(int16_t u0) {
 // Out of line (the firmware calls it once): inside it the fields are reached through this (2-byte LDD/STD),
 // not as a global's fixed addresses (4-byte LDS/STS), which saves ~150 bytes.
 __attribute__((noinline, noclone)) int16_t Controller::update(int16_t w, int16_t y) {
-    const int16_t e = control_error(w, y, e_max_);  // the clamp the headroom rule chose
+    const int16_t e = control_error(w, y, c_.e_max);  // the clamp the headroom rule chose
     int32_t v = u_[0];
     if (!synced_) {  // manual mode, or the first automatic sample after a change
         // Tracking: the state as if the output had been v for a while with error e, so the law's next

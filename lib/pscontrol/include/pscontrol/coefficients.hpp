@@ -9,6 +9,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "pscontrol/fixed_point.hpp"
 #include "pscontrol/params.hpp"
 
 namespace pscontrol {
@@ -57,11 +58,13 @@ struct Coefficients {
     int32_t b2;
     int8_t a1;
     int8_t a2;
-    // The kernel clamps the error to +-(kSignalMax >> e_shift) counts. 0 (full range) unless the gains are
-    // so high that a full-range error could overflow int32: design() then halves the clamp until the
-    // worst case fits, and only while K_P times the clamp still drives the output two full ranges past
-    // its limit (beyond the clamp the law would be saturated anyway). docs/controllers.md, headroom rule.
-    uint8_t e_shift;
+    // The kernel clamps the error to +-e_max counts, kSignalMax >> s for s = 0..kEShiftMax. kSignalMax (full
+    // range) unless the gains are so high that a full-range error could overflow int32: design() then
+    // halves the clamp until the worst case fits, and only while K_P times the clamp still drives the
+    // output two full ranges past its limit (beyond the clamp the law would be saturated anyway).
+    // docs/controllers.md, headroom rule. The counts, not s: the kernel needs them, and a variable shift
+    // is a loop on the AVR.
+    int16_t e_max;
 };
 // The kernel and check() walk b0..b2 and a1, a2 with one pointer each.
 static_assert(offsetof(Coefficients, b1) == offsetof(Coefficients, b0) + sizeof(int32_t) &&
@@ -72,8 +75,8 @@ static_assert(offsetof(Coefficients, b1) == offsetof(Coefficients, b0) + sizeof(
 constexpr uint8_t kEShiftMax = 4;  // the error clamp is at least kSignalMax / 16 = 64 counts (0.3125 V)
 Status design(Algorithm a, const ControllerParams& p, Coefficients& out);
 // ok when the set has the shape of law a (see check's comment), its recursion is stable and no
-// intermediate of an update can leave int32 with the error clamped by e_shift (at most kEShiftMax);
-// otherwise the reason.
+// intermediate of an update can leave int32 with the error clamped to e_max (kSignalMax >> s, s at most
+// kEShiftMax); otherwise the reason.
 Status check(Algorithm a, const Coefficients& c);
 
 // The laws' own coefficient names, for host tools and tests (the firmware uses Coefficients only). The
@@ -84,13 +87,13 @@ inline int32_t sat32(int64_t v) {
 }
 }  // namespace detail
 inline Coefficients to_unified(const PsCoefficients& c) {
-    return {c.kp, detail::sat32(int64_t(c.ki) - c.kp), 0, 1, 0, 0};
+    return {c.kp, detail::sat32(int64_t(c.ki) - c.kp), 0, 1, 0, kSignalMax};
 }
 inline Coefficients to_unified(const EulerCoefficients& c) {
     return {detail::sat32(int64_t(c.kp) + c.ki + c.kd), detail::sat32(-int64_t(c.kp) - 2 * int64_t(c.kd)), c.kd, 1,
-            0, 0};
+            0, kSignalMax};
 }
-inline Coefficients to_unified(const RecursiveCoefficients& c) { return {c.b0, c.b1, c.b2, c.a1, c.a2, 0}; }
+inline Coefficients to_unified(const RecursiveCoefficients& c) { return {c.b0, c.b1, c.b2, c.a1, c.a2, kSignalMax}; }
 inline void from_unified(const Coefficients& c, PsCoefficients& t) { t = {c.b0, c.b0 + c.b1}; }
 inline void from_unified(const Coefficients& c, EulerCoefficients& t) {
     t = {-c.b1 - 2 * c.b2, c.b0 + c.b1 + c.b2, c.b2};

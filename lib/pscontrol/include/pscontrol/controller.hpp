@@ -48,8 +48,8 @@ public:
     int16_t output() const { return round_q16(u_[0]); }
     int16_t error() const { return e_[1]; }     // the error of the last sample
     // The error is clamped to +-error_limit() counts: kSignalMax unless the gains needed a smaller clamp
-    // to stay inside int32 (coefficients.hpp, e_shift).
-    int16_t error_limit() const { return e_max_; }
+    // to stay inside int32 (coefficients.hpp, e_max); 0 until configured (a law with no gains).
+    int16_t error_limit() const { return c_.e_max; }
     int8_t saturation() const { return sat_; }  // +1 at the upper limit, -1 at the lower, 0 inside
     Mode mode() const { return mode_; }
     int16_t manual_output() const { return manual_; }
@@ -72,7 +72,6 @@ private:
     int16_t lo_;          // limits in counts; the upper XOR kSignalMax (zero default: kSignalMax)
     int16_t hi_x_;
     int16_t manual_;
-    int16_t e_max_;       // the error clamp, kSignalMax >> c_.e_shift (0 until configured: a law with no gains)
     Algorithm alg_;       // ps = 0
     Mode mode_;           // manual = 0
     uint8_t synced_;      // 1: the law runs; 0: track at the next sample (always 0 in manual mode; a byte: no bool made)

@@ -45,7 +45,7 @@ inline int16_t clamp_signal(int16_t v) {
 }
 
 // The control error w - y, clamped to +-limit (kSignalMax, or the smaller clamp a law with high gains
-// needs: coefficients.hpp, e_shift) so that the headroom checks hold for any input. For inputs within
+// needs: coefficients.hpp, e_max) so that the headroom checks hold for any input. For inputs within
 // +-kSignalMax (the ADC's and the PWM's counts) that is clamp(w - y); beyond, the exact difference is
 // clamped (one clamp instead of three saves bytes on the AVR). int is 16 bits on the AVR: a difference
 // beyond int16 (operands of different signs, result of the subtrahend's sign) saturates.
