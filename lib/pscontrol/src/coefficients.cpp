@@ -125,9 +125,6 @@ uint32_t times16(uint16_t k, uint32_t x) {
 }
 
 bool is_recursive(Algorithm a) { return a >= Algorithm::bilinear_pi; }
-// euler_pid (2), bilinear_pid (4): a bit of a mask, as Controller::installed() counts the terms
-bool has_derivative(Algorithm a) { return (0x14 >> uint8_t(a)) & 1; }
-static_assert(uint8_t(Algorithm::euler_pid) == 2 && uint8_t(Algorithm::bilinear_pid) == 4, "the mask 0x14");
 
 // Every law's coefficients are small-integer combinations, in two stages around the one rounding to
 // Q16: out_j = sum_i m[3 j + i] in_i. A table and one loop instead of five sets of 32-bit sums saves
@@ -204,8 +201,10 @@ Status design(Algorithm a, const ControllerParams& p, Coefficients& out) {
     t[0] = term(kp_ts, d_ts, 23);                   // K_P = kp T_s / (1000 T_s), Q23 (shares Ki', Kd' products)
     t[1] = term(kp_ts, times16(1000, p.ti_ms), 22);  // Ki' = kp T_s / (1000 T_I) / 2, Q23 (0 for T_I = 0)
     const int32_t kd2 = term(times16(p.kp_milli, pid ? p.td_ms : 0), d_ts, 24);  // Kd' = 2 kp T_D / (1000 T_s)
-    // A capped term is not the parameter's value: refused (K_P never reaches the cap).
-    if (uint32_t(t[1]) >= kTermCap || uint32_t(kd2) >= kTermCap) return Status::gain_too_high;
+    // A capped term is not the parameter's value: refused (K_P never reaches the cap). Both terms are at
+    // most the cap 2^29, so their OR's top byte tells whether one reached it: one test (bytes).
+    static_assert(kTermCap == uint32_t(1) << 29, "the top byte's bits 5..7");
+    if (uint8_t(uint32_t(t[1] | kd2) >> 24) >= 0x20) return Status::gain_too_high;
     //   ps, euler_*: kp = K_P, ki = K_P T_s / T_I = 2 Ki', kd = K_P T_D / T_s = Kd' / 2, each rounded
     //     once, then u(n) = u(n-1) + kp (e - e1) + kd (e - 2 e1 + e2) + ki e1 (PS: forward rectangle,
     //     eq. 4) or + ki e (Euler: backward, eq. 8/9 differenced): b0..b2 are exact sums of those.

@@ -4,7 +4,7 @@ namespace pscontrol {
 
 // After c_ changed (checked): the next sample re-tracks, so a parameter or algorithm change is bumpless.
 void Controller::installed(Algorithm a) {
-    terms_ = uint8_t(2 + ((0x14 >> uint8_t(a)) & 1));  // euler_pid (2), bilinear_pid (4): only they have b2 (check())
+    terms_ = uint8_t(2 + has_derivative(a));  // only the PID laws have b2 (check())
     alg_ = a;
     synced_ = 0;
 }

@@ -45,6 +45,10 @@ struct RecursiveCoefficients {
 };
 
 enum class Algorithm : uint8_t { ps = 0, euler_pi, euler_pid, bilinear_pi, bilinear_pid };
+// The PID laws, euler_pid (2) and bilinear_pid (4): the even ones but the PS (a bit test and a compare on
+// the AVR; a mask 0x14 >> a is a loop). design() and Controller's count of the kernel's terms.
+inline bool has_derivative(Algorithm a) { return !(uint8_t(a) & 1) && uint8_t(a); }
+static_assert(uint8_t(Algorithm::euler_pid) == 2 && uint8_t(Algorithm::bilinear_pid) == 4, "the even ones");
 
 // The one form every law runs in (the controller's kernel, docs/controllers.md section 2.4):
 //   u(n) = a1 u(n-1) + a2 u(n-2) + b0 e(n) + b1 e(n-1) + b2 e(n-2),   u(n-1), u(n-2) the clamped outputs
