@@ -50,9 +50,12 @@ Control& state() {
 }
 
 
-// The law of a set, configured only if it is valid: Status::ok, else the law's refusal.
+// The law of a set, configured only if it is valid: Status::ok, else the law's refusal. Every set here is
+// within the table's ranges (param_in_range: the shell's and the panel's `set`, the record check; the
+// defaults), which are the laws' ranges (param_table.cpp's rows are made of kKpMilliMax, kTiMsMax,
+// kTdMsMax, kTsMsMax, and T_v >= 5 ms >= kTsMsMin): the law's own range check would never refuse.
 Status configure(Control& c, const ParamSet& p) {
-    return c.ctl.configure(param_algorithm(p), controller_params(p));
+    return c.ctl.configure_in_range(param_algorithm(p), controller_params(p));
 }
 
 // The set's values by displacement from one pointer the compiler cannot see through (LDD, 2 B a byte),

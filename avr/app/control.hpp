@@ -9,9 +9,10 @@
 
 void control_init(const pscontrol::ParamSet& p);
 const pscontrol::ParamSet& control_params();
-// Sets one parameter and applies it; anything but Status::ok is the law's refusal (nothing changed).
+// Sets one parameter and applies it; anything but Status::ok is the law's refusal (nothing changed). raw
+// must be within the parameter's range (param_in_range: the callers check it, and the law does not again).
 pscontrol::Status control_set(pscontrol::ParamId id, int32_t raw);
-// Replaces the whole set (load, defaults); the same result convention.
+// Replaces the whole set (load, defaults), every value within its range; the same result convention.
 pscontrol::Status control_replace(const pscontrol::ParamSet& p);
 void control_service();  // call every main-loop pass
 

@@ -193,8 +193,11 @@ Status check(Algorithm a, const Coefficients& c) {
 }
 
 Status design(Algorithm a, const ControllerParams& p, Coefficients& out) {
-    Status s = check_ranges(p);
-    if (s != Status::ok) return s;
+    const Status s = check_ranges(p);
+    return s == Status::ok ? design_in_range(a, p, out) : s;
+}
+
+Status design_in_range(Algorithm a, const ControllerParams& p, Coefficients& out) {
     const bool pid = has_derivative(a);
     int32_t t[3], q[3];
     const uint32_t kp_ts = times16(p.kp_milli, p.ts_ms), d_ts = times16(1000, p.ts_ms);

@@ -10,7 +10,12 @@ void Controller::installed(Algorithm a) {
 }
 
 Status Controller::configure(Algorithm a, const ControllerParams& p) {
-    const Status s = design(a, p, c_);  // writes c_ only when it returns ok
+    const Status s = check_ranges(p);
+    return s == Status::ok ? configure_in_range(a, p) : s;
+}
+
+Status Controller::configure_in_range(Algorithm a, const ControllerParams& p) {
+    const Status s = design_in_range(a, p, c_);  // writes c_ only when it returns ok
     if (s == Status::ok) installed(a);
     return s;
 }
@@ -79,21 +84,25 @@ __attribute__((noinline, noclone)) int16_t Controller::update(int16_t w, int16_t
         const int16_t* x = e_;
         v = 0;
         for (uint8_t i = terms_; i; --i) mac_q16(v, b, x);
+        int32_t u2 = u_[1];
+        asm("" : "+r"(u2));  // loaded once, before the branches (the compiler loaded it in each)
+        if (c_.a2 > 0) v += u2;
+        else if (c_.a2 < 0) v -= u2;
         const int32_t u1 = u_[0];
         if (c_.a1 > 0) v += u1;
         else if (c_.a1 < 0) v -= u1;
-        if (c_.a2 > 0) v += u_[1];
-        else if (c_.a2 < 0) v -= u_[1];
         u_[1] = u1;
     }
     e_[2] = e_[1];
     e_[1] = e;
-    // v against whole counts without widening them: v > H 2^16 <=> (v - 1) / 2^16 >= H (floor), and
-    // v < L 2^16 <=> v / 2^16 < L; the upper half of v is the floor.
+    // The upper limit widened (to_q16: three instructions, and it is the clamped value), compared as 32
+    // bits (4 B fewer than comparing the upper half of v - 1); v < L 2^16 <=> v / 2^16 < L, the upper
+    // half of v being the floor.
     int8_t sat = 0;
-    if (int16_t((v - 1) >> kFracBits) >= hi()) {
+    const int32_t top = to_q16(hi());
+    if (v > top) {
         sat = 1;
-        v = to_q16(hi());
+        v = top;
     } else if (int16_t(v >> kFracBits) < lo_) {
         sat = -1;
         v = to_q16(lo_);

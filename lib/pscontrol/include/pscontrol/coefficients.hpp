@@ -78,6 +78,11 @@ static_assert(offsetof(Coefficients, b1) == offsetof(Coefficients, b0) + sizeof(
 
 constexpr uint8_t kEShiftMax = 4;  // the error clamp is at least kSignalMax / 16 = 64 counts (0.3125 V)
 Status design(Algorithm a, const ControllerParams& p, Coefficients& out);
+// design() without its range check, for parameters already known to be within the documented ranges
+// (check_ranges(p) == ok; otherwise the result is undefined). The firmware's: its parameter set is
+// range-checked wherever a value comes in (lib/psapp param_in_range, on the table of these ranges), so
+// a second check would be code that never refuses anything.
+Status design_in_range(Algorithm a, const ControllerParams& p, Coefficients& out);
 // ok when the set has the shape of law a (see check's comment), its recursion is stable and no
 // intermediate of an update can leave int32 with the error clamped to e_max (kSignalMax >> s, s at most
 // kEShiftMax); otherwise the reason.

@@ -33,6 +33,8 @@ class Controller {
 public:
     // Designs and installs the coefficients of algorithm a; on error nothing changes.
     Status configure(Algorithm a, const ControllerParams& p);
+    // The same for parameters already range-checked (check_ranges(p) == ok: design_in_range()).
+    Status configure_in_range(Algorithm a, const ControllerParams& p);
     // Installs a ready coefficient set (e.g. from a design tool) after checking it.
     Status set_coefficients(Algorithm a, const Coefficients& c);
     // Output limits in counts, within +-kSignalMax. The present output is clamped into them.
