@@ -124,6 +124,20 @@ uint32_t times16(uint16_t k, uint32_t x) {
 #endif
 }
 
+// k x for 16-bit k and x: libgcc's 16 x 16-bit multiply, called directly as times16 calls its 16 x 32
+// (no zero upper half of x to load or pass). __umulhisi3 keeps its inputs and clobbers r0 only.
+uint32_t times16_16(uint16_t k, uint16_t x) {
+#if defined(__AVR__) && defined(__AVR_HAVE_MUL__)
+    register uint16_t a asm("r26") = k;
+    register uint16_t b asm("r18") = x;
+    register uint32_t r asm("r22");
+    asm("%~call __umulhisi3" : "=r"(r) : "r"(a), "r"(b) : "r0");
+    return r;
+#else
+    return uint32_t(k) * x;
+#endif
+}
+
 bool is_recursive(Algorithm a) { return a >= Algorithm::bilinear_pi; }
 
 // Every law's coefficients are small-integer combinations, in two stages around the one rounding to
@@ -200,7 +214,7 @@ Status design(Algorithm a, const ControllerParams& p, Coefficients& out) {
 Status design_in_range(Algorithm a, const ControllerParams& p, Coefficients& out) {
     const bool pid = has_derivative(a);
     int32_t t[3], q[3];
-    const uint32_t kp_ts = times16(p.kp_milli, p.ts_ms), d_ts = times16(1000, p.ts_ms);
+    const uint32_t kp_ts = times16_16(p.kp_milli, p.ts_ms), d_ts = times16_16(1000, p.ts_ms);
     t[0] = term(kp_ts, d_ts, 23);                   // K_P = kp T_s / (1000 T_s), Q23 (shares Ki', Kd' products)
     t[1] = term(kp_ts, times16(1000, p.ti_ms), 22);  // Ki' = kp T_s / (1000 T_I) / 2, Q23 (0 for T_I = 0)
     const int32_t kd2 = term(times16(p.kp_milli, pid ? p.td_ms : 0), d_ts, 24);  // Kd' = 2 kp T_D / (1000 T_s)

@@ -3,8 +3,10 @@
 namespace pscontrol {
 
 // After c_ changed (checked): the next sample re-tracks, so a parameter or algorithm change is bumpless.
-void Controller::installed(Algorithm a) {
-    terms_ = uint8_t(2 + has_derivative(a));  // only the PID laws have b2 (check())
+// pid: has_derivative(a), from the caller: configure_in_range() works it out once for itself and the
+// design_in_range() inlined into it (computed in each, it was there twice: 12 B).
+void Controller::installed(Algorithm a, bool pid) {
+    terms_ = uint8_t(2 + pid);  // only the PID laws have b2 (check())
     alg_ = a;
     synced_ = 0;
 }
@@ -15,8 +17,9 @@ Status Controller::configure(Algorithm a, const ControllerParams& p) {
 }
 
 Status Controller::configure_in_range(Algorithm a, const ControllerParams& p) {
+    const bool pid = has_derivative(a);
     const Status s = design_in_range(a, p, c_);  // writes c_ only when it returns ok
-    if (s == Status::ok) installed(a);
+    if (s == Status::ok) installed(a, pid);
     return s;
 }
 
@@ -24,7 +27,7 @@ Status Controller::set_coefficients(Algorithm a, const Coefficients& c) {
     const Status s = check(a, c);
     if (s == Status::ok) {
         c_ = c;
-        installed(a);
+        installed(a, has_derivative(a));
     }
     return s;
 }
@@ -41,7 +44,7 @@ Status Controller::set_limits(int16_t lo, int16_t hi) {
 
 __attribute__((noinline, noclone)) void Controller::set_mode(Mode m) {
     if (m == mode_) return;
-    if (m == Mode::manual) manual_ = round_q16(u_[0]);
+    if (m == Mode::manual) manual_ = round_q16_at(u_[0]);
     synced_ = 0;
     mode_ = m;
 }

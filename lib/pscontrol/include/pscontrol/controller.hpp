@@ -47,7 +47,7 @@ public:
     // One sample: setpoint and measurement in counts; returns the output in counts.
     int16_t update(int16_t w, int16_t y);
 
-    int16_t output() const { return round_q16(u_[0]); }
+    int16_t output() const { return round_q16_at(u_[0]); }
     int16_t error() const { return e_[1]; }     // the error of the last sample
     // The error is clamped to +-error_limit() counts: kSignalMax unless the gains needed a smaller clamp
     // to stay inside int32 (coefficients.hpp, e_max); 0 until configured (a law with no gains).
@@ -59,7 +59,7 @@ public:
     const Coefficients& coefficients() const { return c_; }
 
 private:
-    void installed(Algorithm a);
+    void installed(Algorithm a, bool pid);
     // XOR: one instruction on the high byte (a subtraction takes four); zero stands for kSignalMax.
     int16_t hi() const { return int16_t(hi_x_ ^ kSignalMax); }
 

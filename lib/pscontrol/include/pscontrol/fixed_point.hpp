@@ -33,7 +33,29 @@ inline int32_t to_q16(int16_t counts) {
 
 // Round a Q16 value to the nearest count (ties up). Arithmetic right shift of a negative int32 is what
 // both avr-gcc and g++ do (implementation-defined in C++14, documented by GCC).
-inline int16_t round_q16(int32_t q) { return int16_t((q + (kQ16One / 2)) >> kFracBits); }
+// On the AVR the upper half plus bit 15 (SBRC, ADIW: the compiler adds 0x8000 to all four bytes).
+inline int16_t round_q16(int32_t q) {
+#if defined(__AVR__)
+    if (!__builtin_constant_p(q)) {
+        uint16_t r = uint16_t(uint32_t(q) >> 16);
+        asm("sbrc %1, 7\n\tadiw %0, 1" : "+w"(r) : "r"(uint8_t(uint32_t(q) >> 8)));
+        return int16_t(r);
+    }
+#endif
+    return int16_t((q + (kQ16One / 2)) >> kFracBits);
+}
+// round_q16 of a value in memory: on the AVR only the three bytes it needs are loaded (the compiler
+// loads a 32-bit value whole, into registers it then has to save).
+inline int16_t round_q16_at(const int32_t& q) {
+#if defined(__AVR__)
+    const uint8_t* b = reinterpret_cast<const uint8_t*>(&q);  // little-endian
+    uint16_t r = uint16_t(b[2] | (b[3] << 8));
+    asm("sbrc %1, 7\n\tadiw %0, 1" : "+w"(r) : "r"(b[1]));
+    return int16_t(r);
+#else
+    return round_q16(q);
+#endif
+}
 
 inline int32_t clamp32(int32_t v, int32_t lo, int32_t hi) { return v < lo ? lo : (v > hi ? hi : v); }
 inline int16_t clamp16(int16_t v, int16_t lo, int16_t hi) { return v < lo ? lo : (v > hi ? hi : v); }
