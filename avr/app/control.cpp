@@ -74,10 +74,10 @@ void apply(Control& c) {
     c.tv_ms = tv;
     static_assert(uint8_t(SetpointSource::command) == 0 && uint8_t(SetpointSource::potentiometer) == 1,
                   "wsrc (0..1, range-checked before it gets here) is the flag");
-    c.pot = uint8_t(p.get(ParamId::wsrc)) & 1;  // the byte as it is (no 16-bit compare)
+    c.pot = uint8_t(p.get(ParamId::wsrc));  // the byte as it is, 0 or 1 (no 16-bit compare)
     sampler_configure(tv, delay_of(param16(p, ParamId::eps), tv), c.pot);
     c.w = mv_to_counts(param16(p, ParamId::w));
-    const Mode mode = Mode(uint8_t(p.get(ParamId::mode)) & 1);  // 0..1 (range-checked): Mode's values
+    const Mode mode = Mode(uint8_t(p.get(ParamId::mode)));  // 0..1 (range-checked): Mode's values
     static_assert(uint8_t(Mode::manual) == 0 && uint8_t(Mode::automatic) == 1, "Mode's values");
     const bool to_manual = uint8_t(c.ctl.mode()) > uint8_t(mode);  // automatic -> manual
     c.ctl.set_mode(mode);
@@ -154,7 +154,7 @@ __attribute__((noinline)) void control_service() {
     const int8_t sat = c.ctl.saturation();
     s.sat = sat;
     static_assert(uint8_t(Mode::manual) == 0 && uint8_t(Mode::automatic) == 1, "the mode byte is the flag");
-    s.automatic = uint8_t(c.ctl.mode()) & 1;  // the byte as it is (no compare)
+    s.automatic = uint8_t(c.ctl.mode());  // the byte as it is, 0 or 1 (no compare)
     // Saturation can come and go every sample in a badly tuned loop: log it at most every 10 s so the
     // EEPROM ring is not worn out (a cell lasts 100 000 writes).
     if (c.quiet_ms < kSatEventMs) c.quiet_ms = uint16_t(c.quiet_ms + c.tv_ms);  // T_v <= 10 s: no overflow

@@ -143,9 +143,10 @@ bool is_recursive(Algorithm a) { return a >= Algorithm::bilinear_pi; }
 // Every law's coefficients are small-integer combinations, in two stages around the one rounding to
 // Q16: out_j = sum_i m[3 j + i] in_i. A table and one loop instead of five sets of 32-bit sums saves
 // ~200 bytes on the AVR. Rows 0..4 are the stage of law a (Algorithm order) that mixes anything: the
-// sums after the rounding for the PS and Euler laws, before it for the bilinear ones; the other stage
-// is the diagonal or the identity. So both stages are one call each with no selection code.
-enum Mix : uint8_t { diagonal = 5, identity = 6 };
+// sums after the rounding for the PS and Euler laws (whose rounding stage is the diagonal), before it
+// for the bilinear ones, which have no other stage (mix() returns the sum of the rounded values too:
+// no identity row and no second call for them).
+enum Mix : uint8_t { diagonal = 5 };
 const int8_t kMix[][9] PSC_FLASH = {
     {1, 0, 1, -1, 1, -2, 0, 0, 1},   // PS:    b0 = kp + kd, b1 = ki - kp - 2 kd, b2 = kd
     {1, 1, 1, -1, 0, -2, 0, 0, 1},   // Euler: b0 = kp + ki + kd, b1 = -kp - 2 kd, b2 = kd  (euler_pi)
@@ -153,7 +154,6 @@ const int8_t kMix[][9] PSC_FLASH = {
     {1, 1, 0, -1, 1, 0, 0, 0, 0},    // eq. 20: b0 = Kp + Ki', b1 = -Kp + Ki'
     {1, 1, 1, 0, 2, -2, -1, 1, 1},   // eq. 21: b0 = Kp + Ki' + Kd', b1 = 2 Ki' - 2 Kd', b2 = -Kp + Ki' + Kd'
     {1, 0, 0, 0, 2, 0, 0, 0, 1},     // diagonal: kp, ki = 2 Ki', kd (kd2 / 2 given), each rounded on its own
-    {1, 0, 0, 0, 1, 0, 0, 0, 1},     // identity
 };
 
 // out = m in (out and in distinct), each out rounded from Q23 to Q16 (half up) if asked; returns
@@ -232,9 +232,14 @@ Status design_in_range(Algorithm a, const ControllerParams& p, Coefficients& out
     // the headroom is all there is left to test.
     const bool recursive = is_recursive(a);
     t[2] = recursive ? kd2 : kd2 >> 1;
-    mix(recursive ? uint8_t(a) : uint8_t(diagonal), t, q, true);
     Coefficients c;
-    const uint32_t sum = mix(recursive ? uint8_t(identity) : uint8_t(a), q, &c.b0, false);
+    uint32_t sum;
+    if (recursive) {
+        sum = mix(uint8_t(a), t, &c.b0, true);
+    } else {
+        mix(diagonal, t, q, true);
+        sum = mix(uint8_t(a), q, &c.b0, false);
+    }
     // Gains too high for a full-range error (Bengtsson's heating plant needs K_P ~ 22..29): halve the
     // error clamp until the worst case fits, as long as K_P at the clamp still drives the output two full
     // ranges past a limit, K_P (1024 >> s) >= 2048, i.e. K_P >= 2^(s + 1), t[0] >= 2^(24 + s) in Q23.

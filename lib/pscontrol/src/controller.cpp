@@ -61,7 +61,7 @@ void Controller::reset(int16_t u0) {
     synced_ = 0;
     update(0, 0);
     mode_ = m;
-    synced_ = uint8_t(m) & 1;  // automatic (1): no transfer sample; manual mode keeps tracking
+    synced_ = uint8_t(m);  // automatic (1): no transfer sample; manual mode (0) keeps tracking
 }
 
 // The kernel (coefficients.hpp): u(n) = a1 u(n-1) + a2 u(n-2) + b0 e(n) + b1 e(n-1) + b2 e(n-2), with
@@ -77,8 +77,8 @@ __attribute__((noinline, noclone)) int16_t Controller::update(int16_t w, int16_t
         // step has no proportional kick (bumpless transfer).
         if (mode_ == Mode::manual) v = to_q16(manual_);
         // automatic (1): runs from the next sample; manual mode tracks every sample. The mode byte as it is
-        // (0 or 1: no compare)
-        synced_ = uint8_t(mode_) & 1;
+        // (Mode's values are 0 and 1: no compare)
+        synced_ = uint8_t(mode_);
         u_[1] = v;
         e_[1] = e;
     } else {
