@@ -28,8 +28,11 @@ void sampler_configure(uint16_t tv_ms, uint16_t delay_ms, bool read_pot) {
     cli();
     s.tv_ms = tv_ms;
     s.delay_ms = delay_ms;
+    // cleared, then set if asked (CBI, SBRC, SBI: flags::put's branches take two words more), with the
+    // interrupts still off, so that the tick never sees the flag cleared in between
+    flags::clear(flags::kReadPot);
+    if (read_pot) flags::set(flags::kReadPot);
     SREG = sreg;
-    flags::put(flags::kReadPot, read_pot);
 }
 
 // The main loop's calls run with interrupts on (no SREG to save).

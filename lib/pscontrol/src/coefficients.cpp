@@ -255,8 +255,12 @@ Status design_in_range(Algorithm a, const ControllerParams& p, Coefficients& out
         if (!(kp_whole >>= 1)) return Status::gain_too_high;
     }
     c.e_max = e_max;
-    c.a1 = a != Algorithm::bilinear_pid;
-    c.a2 = int8_t(1 - c.a1);
+    c.a1 = 1;
+    c.a2 = 0;
+    if (a == Algorithm::bilinear_pid) {
+        c.a1 = 0;
+        c.a2 = 1;
+    }
     out = c;
     return Status::ok;
 }
