@@ -160,7 +160,12 @@ __attribute__((noinline)) void control_service() {
     if (c.quiet_ms < kSatEventMs) c.quiet_ms = uint16_t(c.quiet_ms + c.tv_ms);  // T_v <= 10 s: no overflow
     if (sat != sat_before && c.quiet_ms >= kSatEventMs) {
         c.quiet_ms = 0;
-        event(sat > 0 ? EventKind::sat_high : sat < 0 ? EventKind::sat_low : EventKind::sat_left);
+        EventKind k = EventKind::sat_left;  // sat 0; +1 high, -1 low (a bit test, not a second compare)
+        if (sat) {
+            k = EventKind::sat_high;
+            if (sat < 0) k = EventKind::sat_low;
+        }
+        event(k);
     }
     flags::set(flags::kStepFresh);
 }
