@@ -50,9 +50,12 @@ Control& state() {
 }
 
 
-// The law of a set, configured only if it is valid: Status::ok, else the law's refusal.
+// The law of a set, configured only if it is valid: Status::ok, else the law's refusal. Every set here is
+// within the table's ranges (param_in_range: the shell's and the panel's `set`, the record check; the
+// defaults), which are the laws' ranges (param_table.cpp's rows are made of kKpMilliMax, kTiMsMax,
+// kTdMsMax, kTsMsMax, and T_v >= 5 ms >= kTsMsMin): the law's own range check would never refuse.
 Status configure(Control& c, const ParamSet& p) {
-    return c.ctl.configure(param_algorithm(p), controller_params(p));
+    return c.ctl.configure_in_range(param_algorithm(p), controller_params(p));
 }
 
 // The set's values by displacement from one pointer the compiler cannot see through (LDD, 2 B a byte),
@@ -71,10 +74,10 @@ void apply(Control& c) {
     c.tv_ms = tv;
     static_assert(uint8_t(SetpointSource::command) == 0 && uint8_t(SetpointSource::potentiometer) == 1,
                   "wsrc (0..1, range-checked before it gets here) is the flag");
-    c.pot = uint8_t(p.get(ParamId::wsrc)) & 1;  // the byte as it is (no 16-bit compare)
+    c.pot = uint8_t(p.get(ParamId::wsrc));  // the byte as it is, 0 or 1 (no 16-bit compare)
     sampler_configure(tv, delay_of(param16(p, ParamId::eps), tv), c.pot);
     c.w = mv_to_counts(param16(p, ParamId::w));
-    const Mode mode = Mode(uint8_t(p.get(ParamId::mode)) & 1);  // 0..1 (range-checked): Mode's values
+    const Mode mode = Mode(uint8_t(p.get(ParamId::mode)));  // 0..1 (range-checked): Mode's values
     static_assert(uint8_t(Mode::manual) == 0 && uint8_t(Mode::automatic) == 1, "Mode's values");
     const bool to_manual = uint8_t(c.ctl.mode()) > uint8_t(mode);  // automatic -> manual
     c.ctl.set_mode(mode);
@@ -151,13 +154,18 @@ __attribute__((noinline)) void control_service() {
     const int8_t sat = c.ctl.saturation();
     s.sat = sat;
     static_assert(uint8_t(Mode::manual) == 0 && uint8_t(Mode::automatic) == 1, "the mode byte is the flag");
-    s.automatic = uint8_t(c.ctl.mode()) & 1;  // the byte as it is (no compare)
+    s.automatic = uint8_t(c.ctl.mode());  // the byte as it is, 0 or 1 (no compare)
     // Saturation can come and go every sample in a badly tuned loop: log it at most every 10 s so the
     // EEPROM ring is not worn out (a cell lasts 100 000 writes).
     if (c.quiet_ms < kSatEventMs) c.quiet_ms = uint16_t(c.quiet_ms + c.tv_ms);  // T_v <= 10 s: no overflow
     if (sat != sat_before && c.quiet_ms >= kSatEventMs) {
         c.quiet_ms = 0;
-        event(sat > 0 ? EventKind::sat_high : sat < 0 ? EventKind::sat_low : EventKind::sat_left);
+        EventKind k = EventKind::sat_left;  // sat 0; +1 high, -1 low (a bit test, not a second compare)
+        if (sat) {
+            k = EventKind::sat_high;
+            if (sat < 0) k = EventKind::sat_low;
+        }
+        event(k);
     }
     flags::set(flags::kStepFresh);
 }

@@ -124,17 +124,29 @@ uint32_t times16(uint16_t k, uint32_t x) {
 #endif
 }
 
+// k x for 16-bit k and x: libgcc's 16 x 16-bit multiply, called directly as times16 calls its 16 x 32
+// (no zero upper half of x to load or pass). __umulhisi3 keeps its inputs and clobbers r0 only.
+uint32_t times16_16(uint16_t k, uint16_t x) {
+#if defined(__AVR__) && defined(__AVR_HAVE_MUL__)
+    register uint16_t a asm("r26") = k;
+    register uint16_t b asm("r18") = x;
+    register uint32_t r asm("r22");
+    asm("%~call __umulhisi3" : "=r"(r) : "r"(a), "r"(b) : "r0");
+    return r;
+#else
+    return uint32_t(k) * x;
+#endif
+}
+
 bool is_recursive(Algorithm a) { return a >= Algorithm::bilinear_pi; }
-// euler_pid (2), bilinear_pid (4): a bit of a mask, as Controller::installed() counts the terms
-bool has_derivative(Algorithm a) { return (0x14 >> uint8_t(a)) & 1; }
-static_assert(uint8_t(Algorithm::euler_pid) == 2 && uint8_t(Algorithm::bilinear_pid) == 4, "the mask 0x14");
 
 // Every law's coefficients are small-integer combinations, in two stages around the one rounding to
 // Q16: out_j = sum_i m[3 j + i] in_i. A table and one loop instead of five sets of 32-bit sums saves
 // ~200 bytes on the AVR. Rows 0..4 are the stage of law a (Algorithm order) that mixes anything: the
-// sums after the rounding for the PS and Euler laws, before it for the bilinear ones; the other stage
-// is the diagonal or the identity. So both stages are one call each with no selection code.
-enum Mix : uint8_t { diagonal = 5, identity = 6 };
+// sums after the rounding for the PS and Euler laws (whose rounding stage is the diagonal), before it
+// for the bilinear ones, which have no other stage (mix() returns the sum of the rounded values too:
+// no identity row and no second call for them).
+enum Mix : uint8_t { diagonal = 5 };
 const int8_t kMix[][9] PSC_FLASH = {
     {1, 0, 1, -1, 1, -2, 0, 0, 1},   // PS:    b0 = kp + kd, b1 = ki - kp - 2 kd, b2 = kd
     {1, 1, 1, -1, 0, -2, 0, 0, 1},   // Euler: b0 = kp + ki + kd, b1 = -kp - 2 kd, b2 = kd  (euler_pi)
@@ -142,7 +154,6 @@ const int8_t kMix[][9] PSC_FLASH = {
     {1, 1, 0, -1, 1, 0, 0, 0, 0},    // eq. 20: b0 = Kp + Ki', b1 = -Kp + Ki'
     {1, 1, 1, 0, 2, -2, -1, 1, 1},   // eq. 21: b0 = Kp + Ki' + Kd', b1 = 2 Ki' - 2 Kd', b2 = -Kp + Ki' + Kd'
     {1, 0, 0, 0, 2, 0, 0, 0, 1},     // diagonal: kp, ki = 2 Ki', kd (kd2 / 2 given), each rounded on its own
-    {1, 0, 0, 0, 1, 0, 0, 0, 1},     // identity
 };
 
 // out = m in (out and in distinct), each out rounded from Q23 to Q16 (half up) if asked; returns
@@ -169,11 +180,13 @@ Status check_safe(const Coefficients& c) {
     // |a2| >= 2 puts a root outside. Test Recursion.JuryRuleAgreesWithNumericRootsForEverySmallIntegerPair.
     if (uint8_t(c.a1 + 1) > 2 || uint8_t(c.a2 + 1) > 2 || (c.a2 == 1 && c.a1)) return Status::unstable_recursion;
     // Headroom: |v| <= |a1| 2^26 + |a2| 2^26 + E (|b0| + |b1| + |b2|), the past outputs being clamped to
-    // +-1024 counts and the error to E = 1024 >> e_shift. kHeadroom already holds one 2^26; a second past
+    // +-1024 counts and the error to E = e_max = 1024 >> s. kHeadroom already holds one 2^26; a second past
     // output takes 2^26 / 1024 = 1.0 in Q16 at E = 1024. The room, at most kHeadroom << kEShiftMax < 2^26,
     // keeps every partial sum of the test from wrapping.
-    if (c.e_shift > kEShiftMax) return Status::coefficients_invalid;
-    const uint32_t room = (kHeadroom - (c.a1 && c.a2 ? uint32_t(kQ16One) : 0)) << c.e_shift;
+    uint8_t s = 0;
+    while (s < kEShiftMax && c.e_max != kSignalMax >> s) ++s;
+    if (c.e_max != kSignalMax >> s) return Status::coefficients_invalid;
+    const uint32_t room = (kHeadroom - (c.a1 && c.a2 ? uint32_t(kQ16One) : 0)) << s;
     uint32_t w = 0;
     const int32_t* b = &c.b0;  // b0, b1, b2 in a row
     for (uint8_t i = 3; i; --i, ++b) {
@@ -194,16 +207,21 @@ Status check(Algorithm a, const Coefficients& c) {
 }
 
 Status design(Algorithm a, const ControllerParams& p, Coefficients& out) {
-    Status s = check_ranges(p);
-    if (s != Status::ok) return s;
+    const Status s = check_ranges(p);
+    return s == Status::ok ? design_in_range(a, p, out) : s;
+}
+
+Status design_in_range(Algorithm a, const ControllerParams& p, Coefficients& out) {
     const bool pid = has_derivative(a);
     int32_t t[3], q[3];
-    const uint32_t kp_ts = times16(p.kp_milli, p.ts_ms), d_ts = times16(1000, p.ts_ms);
+    const uint32_t kp_ts = times16_16(p.kp_milli, p.ts_ms), d_ts = times16_16(1000, p.ts_ms);
     t[0] = term(kp_ts, d_ts, 23);                   // K_P = kp T_s / (1000 T_s), Q23 (shares Ki', Kd' products)
     t[1] = term(kp_ts, times16(1000, p.ti_ms), 22);  // Ki' = kp T_s / (1000 T_I) / 2, Q23 (0 for T_I = 0)
     const int32_t kd2 = term(times16(p.kp_milli, pid ? p.td_ms : 0), d_ts, 24);  // Kd' = 2 kp T_D / (1000 T_s)
-    // A capped term is not the parameter's value: refused (K_P never reaches the cap).
-    if (uint32_t(t[1]) >= kTermCap || uint32_t(kd2) >= kTermCap) return Status::gain_too_high;
+    // A capped term is not the parameter's value: refused (K_P never reaches the cap). Both terms are at
+    // most the cap 2^29, so their OR's top byte tells whether one reached it: one test (bytes).
+    static_assert(kTermCap == uint32_t(1) << 29, "the top byte's bits 5..7");
+    if (uint8_t(uint32_t(t[1] | kd2) >> 24) >= 0x20) return Status::gain_too_high;
     //   ps, euler_*: kp = K_P, ki = K_P T_s / T_I = 2 Ki', kd = K_P T_D / T_s = Kd' / 2, each rounded
     //     once, then u(n) = u(n-1) + kp (e - e1) + kd (e - 2 e1 + e2) + ki e1 (PS: forward rectangle,
     //     eq. 4) or + ki e (Euler: backward, eq. 8/9 differenced): b0..b2 are exact sums of those.
@@ -214,26 +232,35 @@ Status design(Algorithm a, const ControllerParams& p, Coefficients& out) {
     // the headroom is all there is left to test.
     const bool recursive = is_recursive(a);
     t[2] = recursive ? kd2 : kd2 >> 1;
-    mix(recursive ? uint8_t(a) : uint8_t(diagonal), t, q, true);
     Coefficients c;
-    const uint32_t sum = mix(recursive ? uint8_t(identity) : uint8_t(a), q, &c.b0, false);
+    uint32_t sum;
+    if (recursive) {
+        sum = mix(uint8_t(a), t, &c.b0, true);
+    } else {
+        mix(diagonal, t, q, true);
+        sum = mix(uint8_t(a), q, &c.b0, false);
+    }
     // Gains too high for a full-range error (Bengtsson's heating plant needs K_P ~ 22..29): halve the
     // error clamp until the worst case fits, as long as K_P at the clamp still drives the output two full
     // ranges past a limit, K_P (1024 >> s) >= 2048, i.e. K_P >= 2^(s + 1), t[0] >= 2^(24 + s) in Q23.
     // Beyond the clamp the law is then saturated either way; within it, it is exact. s <= 4 (kEShiftMax):
     // K_P <= 30 < 2^5.
     // (shifts by one bit: a variable 32-bit shift is a loop on the AVR)
-    uint8_t shift = 0;
+    int16_t e_max = kSignalMax;
     uint32_t room = kHeadroom;
-    uint8_t kp_whole = uint8_t(uint32_t(t[0]) >> 24);  // floor(K_P / 2) (Q23), then floor(K_P / 2^(shift + 1))
+    uint8_t kp_whole = uint8_t(uint32_t(t[0]) >> 24);  // floor(K_P / 2) (Q23), then floor(K_P / 2^(s + 1))
     while (sum > room) {
         room <<= 1;
-        ++shift;
+        e_max >>= 1;
         if (!(kp_whole >>= 1)) return Status::gain_too_high;
     }
-    c.e_shift = shift;
-    c.a1 = a != Algorithm::bilinear_pid;
-    c.a2 = int8_t(1 - c.a1);
+    c.e_max = e_max;
+    c.a1 = 1;
+    c.a2 = 0;
+    if (a == Algorithm::bilinear_pid) {
+        c.a1 = 0;
+        c.a2 = 1;
+    }
     out = c;
     return Status::ok;
 }

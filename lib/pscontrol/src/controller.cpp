@@ -3,16 +3,23 @@
 namespace pscontrol {
 
 // After c_ changed (checked): the next sample re-tracks, so a parameter or algorithm change is bumpless.
-void Controller::installed(Algorithm a) {
-    terms_ = uint8_t(2 + ((0x14 >> uint8_t(a)) & 1));  // euler_pid (2), bilinear_pid (4): only they have b2 (check())
-    e_max_ = int16_t(kSignalMax >> c_.e_shift);  // here, not in every update (a variable shift is a loop)
+// pid: has_derivative(a), from the caller: configure_in_range() works it out once for itself and the
+// design_in_range() inlined into it (computed in each, it was there twice: 12 B).
+void Controller::installed(Algorithm a, bool pid) {
+    terms_ = uint8_t(2 + pid);  // only the PID laws have b2 (check())
     alg_ = a;
     synced_ = 0;
 }
 
 Status Controller::configure(Algorithm a, const ControllerParams& p) {
-    const Status s = design(a, p, c_);  // writes c_ only when it returns ok
-    if (s == Status::ok) installed(a);
+    const Status s = check_ranges(p);
+    return s == Status::ok ? configure_in_range(a, p) : s;
+}
+
+Status Controller::configure_in_range(Algorithm a, const ControllerParams& p) {
+    const bool pid = has_derivative(a);
+    const Status s = design_in_range(a, p, c_);  // writes c_ only when it returns ok
+    if (s == Status::ok) installed(a, pid);
     return s;
 }
 
@@ -20,7 +27,7 @@ Status Controller::set_coefficients(Algorithm a, const Coefficients& c) {
     const Status s = check(a, c);
     if (s == Status::ok) {
         c_ = c;
-        installed(a);
+        installed(a, has_derivative(a));
     }
     return s;
 }
@@ -37,7 +44,7 @@ Status Controller::set_limits(int16_t lo, int16_t hi) {
 
 __attribute__((noinline, noclone)) void Controller::set_mode(Mode m) {
     if (m == mode_) return;
-    if (m == Mode::manual) manual_ = round_q16(u_[0]);
+    if (m == Mode::manual) manual_ = round_q16_at(u_[0]);
     synced_ = 0;
     mode_ = m;
 }
@@ -54,7 +61,7 @@ void Controller::reset(int16_t u0) {
     synced_ = 0;
     update(0, 0);
     mode_ = m;
-    synced_ = uint8_t(m) & 1;  // automatic (1): no transfer sample; manual mode keeps tracking
+    synced_ = uint8_t(m);  // automatic (1): no transfer sample; manual mode (0) keeps tracking
 }
 
 // The kernel (coefficients.hpp): u(n) = a1 u(n-1) + a2 u(n-2) + b0 e(n) + b1 e(n-1) + b2 e(n-2), with
@@ -63,15 +70,15 @@ void Controller::reset(int16_t u0) {
 // Out of line (the firmware calls it once): inside it the fields are reached through this (2-byte LDD/STD),
 // not as a global's fixed addresses (4-byte LDS/STS), which saves ~150 bytes.
 __attribute__((noinline, noclone)) int16_t Controller::update(int16_t w, int16_t y) {
-    const int16_t e = control_error(w, y, e_max_);  // the clamp the headroom rule chose
+    const int16_t e = control_error(w, y, c_.e_max);  // the clamp the headroom rule chose
     int32_t v = u_[0];
     if (!synced_) {  // manual mode, or the first automatic sample after a change
         // Tracking: the state as if the output had been v for a while with error e, so the law's next
         // step has no proportional kick (bumpless transfer).
         if (mode_ == Mode::manual) v = to_q16(manual_);
         // automatic (1): runs from the next sample; manual mode tracks every sample. The mode byte as it is
-        // (0 or 1: no compare)
-        synced_ = uint8_t(mode_) & 1;
+        // (Mode's values are 0 and 1: no compare)
+        synced_ = uint8_t(mode_);
         u_[1] = v;
         e_[1] = e;
     } else {
@@ -80,21 +87,25 @@ __attribute__((noinline, noclone)) int16_t Controller::update(int16_t w, int16_t
         const int16_t* x = e_;
         v = 0;
         for (uint8_t i = terms_; i; --i) mac_q16(v, b, x);
+        int32_t u2 = u_[1];
+        asm("" : "+r"(u2));  // loaded once, before the branches (the compiler loaded it in each)
+        if (c_.a2 > 0) v += u2;
+        else if (c_.a2 < 0) v -= u2;
         const int32_t u1 = u_[0];
         if (c_.a1 > 0) v += u1;
         else if (c_.a1 < 0) v -= u1;
-        if (c_.a2 > 0) v += u_[1];
-        else if (c_.a2 < 0) v -= u_[1];
         u_[1] = u1;
     }
     e_[2] = e_[1];
     e_[1] = e;
-    // v against whole counts without widening them: v > H 2^16 <=> (v - 1) / 2^16 >= H (floor), and
-    // v < L 2^16 <=> v / 2^16 < L; the upper half of v is the floor.
+    // The upper limit widened (to_q16: three instructions, and it is the clamped value), compared as 32
+    // bits (4 B fewer than comparing the upper half of v - 1); v < L 2^16 <=> v / 2^16 < L, the upper
+    // half of v being the floor.
     int8_t sat = 0;
-    if (int16_t((v - 1) >> kFracBits) >= hi()) {
+    const int32_t top = to_q16(hi());
+    if (v > top) {
         sat = 1;
-        v = to_q16(hi());
+        v = top;
     } else if (int16_t(v >> kFracBits) < lo_) {
         sat = -1;
         v = to_q16(lo_);

@@ -9,6 +9,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "pscontrol/fixed_point.hpp"
 #include "pscontrol/params.hpp"
 
 namespace pscontrol {
@@ -44,6 +45,10 @@ struct RecursiveCoefficients {
 };
 
 enum class Algorithm : uint8_t { ps = 0, euler_pi, euler_pid, bilinear_pi, bilinear_pid };
+// The PID laws, euler_pid (2) and bilinear_pid (4): the even ones but the PS (a bit test and a compare on
+// the AVR; a mask 0x14 >> a is a loop). design() and Controller's count of the kernel's terms.
+inline bool has_derivative(Algorithm a) { return !(uint8_t(a) & 1) && uint8_t(a); }
+static_assert(uint8_t(Algorithm::euler_pid) == 2 && uint8_t(Algorithm::bilinear_pid) == 4, "the even ones");
 
 // The one form every law runs in (the controller's kernel, docs/controllers.md section 2.4):
 //   u(n) = a1 u(n-1) + a2 u(n-2) + b0 e(n) + b1 e(n-1) + b2 e(n-2),   u(n-1), u(n-2) the clamped outputs
@@ -57,11 +62,13 @@ struct Coefficients {
     int32_t b2;
     int8_t a1;
     int8_t a2;
-    // The kernel clamps the error to +-(kSignalMax >> e_shift) counts. 0 (full range) unless the gains are
-    // so high that a full-range error could overflow int32: design() then halves the clamp until the
-    // worst case fits, and only while K_P times the clamp still drives the output two full ranges past
-    // its limit (beyond the clamp the law would be saturated anyway). docs/controllers.md, headroom rule.
-    uint8_t e_shift;
+    // The kernel clamps the error to +-e_max counts, kSignalMax >> s for s = 0..kEShiftMax. kSignalMax (full
+    // range) unless the gains are so high that a full-range error could overflow int32: design() then
+    // halves the clamp until the worst case fits, and only while K_P times the clamp still drives the
+    // output two full ranges past its limit (beyond the clamp the law would be saturated anyway).
+    // docs/controllers.md, headroom rule. The counts, not s: the kernel needs them, and a variable shift
+    // is a loop on the AVR.
+    int16_t e_max;
 };
 // The kernel and check() walk b0..b2 and a1, a2 with one pointer each.
 static_assert(offsetof(Coefficients, b1) == offsetof(Coefficients, b0) + sizeof(int32_t) &&
@@ -71,9 +78,14 @@ static_assert(offsetof(Coefficients, b1) == offsetof(Coefficients, b0) + sizeof(
 
 constexpr uint8_t kEShiftMax = 4;  // the error clamp is at least kSignalMax / 16 = 64 counts (0.3125 V)
 Status design(Algorithm a, const ControllerParams& p, Coefficients& out);
+// design() without its range check, for parameters already known to be within the documented ranges
+// (check_ranges(p) == ok; otherwise the result is undefined). The firmware's: its parameter set is
+// range-checked wherever a value comes in (lib/psapp param_in_range, on the table of these ranges), so
+// a second check would be code that never refuses anything.
+Status design_in_range(Algorithm a, const ControllerParams& p, Coefficients& out);
 // ok when the set has the shape of law a (see check's comment), its recursion is stable and no
-// intermediate of an update can leave int32 with the error clamped by e_shift (at most kEShiftMax);
-// otherwise the reason.
+// intermediate of an update can leave int32 with the error clamped to e_max (kSignalMax >> s, s at most
+// kEShiftMax); otherwise the reason.
 Status check(Algorithm a, const Coefficients& c);
 
 // The laws' own coefficient names, for host tools and tests (the firmware uses Coefficients only). The
@@ -84,13 +96,13 @@ inline int32_t sat32(int64_t v) {
 }
 }  // namespace detail
 inline Coefficients to_unified(const PsCoefficients& c) {
-    return {c.kp, detail::sat32(int64_t(c.ki) - c.kp), 0, 1, 0, 0};
+    return {c.kp, detail::sat32(int64_t(c.ki) - c.kp), 0, 1, 0, kSignalMax};
 }
 inline Coefficients to_unified(const EulerCoefficients& c) {
     return {detail::sat32(int64_t(c.kp) + c.ki + c.kd), detail::sat32(-int64_t(c.kp) - 2 * int64_t(c.kd)), c.kd, 1,
-            0, 0};
+            0, kSignalMax};
 }
-inline Coefficients to_unified(const RecursiveCoefficients& c) { return {c.b0, c.b1, c.b2, c.a1, c.a2, 0}; }
+inline Coefficients to_unified(const RecursiveCoefficients& c) { return {c.b0, c.b1, c.b2, c.a1, c.a2, kSignalMax}; }
 inline void from_unified(const Coefficients& c, PsCoefficients& t) { t = {c.b0, c.b0 + c.b1}; }
 inline void from_unified(const Coefficients& c, EulerCoefficients& t) {
     t = {-c.b1 - 2 * c.b2, c.b0 + c.b1 + c.b2, c.b2};

@@ -33,6 +33,8 @@ class Controller {
 public:
     // Designs and installs the coefficients of algorithm a; on error nothing changes.
     Status configure(Algorithm a, const ControllerParams& p);
+    // The same for parameters already range-checked (check_ranges(p) == ok: design_in_range()).
+    Status configure_in_range(Algorithm a, const ControllerParams& p);
     // Installs a ready coefficient set (e.g. from a design tool) after checking it.
     Status set_coefficients(Algorithm a, const Coefficients& c);
     // Output limits in counts, within +-kSignalMax. The present output is clamped into them.
@@ -45,11 +47,11 @@ public:
     // One sample: setpoint and measurement in counts; returns the output in counts.
     int16_t update(int16_t w, int16_t y);
 
-    int16_t output() const { return round_q16(u_[0]); }
+    int16_t output() const { return round_q16_at(u_[0]); }
     int16_t error() const { return e_[1]; }     // the error of the last sample
     // The error is clamped to +-error_limit() counts: kSignalMax unless the gains needed a smaller clamp
-    // to stay inside int32 (coefficients.hpp, e_shift).
-    int16_t error_limit() const { return e_max_; }
+    // to stay inside int32 (coefficients.hpp, e_max); 0 until configured (a law with no gains).
+    int16_t error_limit() const { return c_.e_max; }
     int8_t saturation() const { return sat_; }  // +1 at the upper limit, -1 at the lower, 0 inside
     Mode mode() const { return mode_; }
     int16_t manual_output() const { return manual_; }
@@ -57,7 +59,7 @@ public:
     const Coefficients& coefficients() const { return c_; }
 
 private:
-    void installed(Algorithm a);
+    void installed(Algorithm a, bool pid);
     // XOR: one instruction on the high byte (a subtraction takes four); zero stands for kSignalMax.
     int16_t hi() const { return int16_t(hi_x_ ^ kSignalMax); }
 
@@ -72,7 +74,6 @@ private:
     int16_t lo_;          // limits in counts; the upper XOR kSignalMax (zero default: kSignalMax)
     int16_t hi_x_;
     int16_t manual_;
-    int16_t e_max_;       // the error clamp, kSignalMax >> c_.e_shift (0 until configured: a law with no gains)
     Algorithm alg_;       // ps = 0
     Mode mode_;           // manual = 0
     uint8_t synced_;      // 1: the law runs; 0: track at the next sample (always 0 in manual mode; a byte: no bool made)
