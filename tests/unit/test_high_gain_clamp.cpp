@@ -1,5 +1,5 @@
 // Gains above the full-range headroom (Bengtsson's heating plant: K_P = 22..29 V/V): the law runs with
-// its error clamped below 1024 counts (coefficients.hpp, e_shift), which must change (almost) nothing the
+// its error clamped below 1024 counts (coefficients.hpp, e_max), which must change (almost) nothing the
 // plant sees, and sets whose clamp would cut into the proportional range are still refused.
 #include <gtest/gtest.h>
 

@@ -37,7 +37,7 @@ auto reference_for(const Ctl& ctl, Limits l) {
 }
 
 // The error the law runs on: w - y clamped to the law's error limit (1024 counts unless its gains needed
-// a smaller clamp, coefficients.hpp e_shift); the reference gets the same.
+// a smaller clamp, coefficients.hpp e_max); the reference gets the same.
 int16_t clamp_error(int w, int y, int limit) { return int16_t(std::clamp(w - y, -limit, limit)); }
 
 struct Inputs {

@@ -153,7 +153,7 @@ TEST(PsctlTuneTable2, FirmwareCommandsInVoltsWithTheFirmwaresVerdict) {
     ASSERT_EQ(kr.rfind("set kr ", 0), 0u) << kr;
     EXPECT_NEAR(std::stod(kr.substr(7)), j["zn_pi"]["kp"].get<double>(), 0.0005);
     EXPECT_NEAR(std::stod(kr.substr(7)), 21.787, 0.02);
-    // K_P = 22 V/V runs with the error clamped to 512 counts (lib/pscontrol coefficients.hpp, e_shift)
+    // K_P = 22 V/V runs with the error clamped to 512 counts (lib/pscontrol coefficients.hpp, e_max)
     EXPECT_TRUE(epi["accepted"].get<bool>()) << epi.dump();
     EXPECT_FALSE(epi.contains("refusal"));
     for (const char* law : {"euler-pid", "bilinear-pi", "bilinear-pid"})
