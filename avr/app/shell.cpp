@@ -70,19 +70,25 @@ const char kCommands[] PROGMEM = "get\0set\0mode\0status\0save\0load\0defaults\0
 // command" after the same test: no test for c_none first).
 const uint8_t kArgs[c_none + 1] PROGMEM = {0x01, 0x22, 0x11, 0, 0, 0, 0, 0, 0x12, 0, 0, 0x0F};
 
-void ok() { line_P(PSTR("ok")); }
+const char kOk[] PROGMEM = "ok";
+// (naked: a tail call, which -mcall-prologues never makes; text.cpp)
+__attribute__((naked, noinline, noclone)) void ok() {
+    asm("ldi r24, lo8(%0)\n\t"
+        "ldi r25, hi8(%0)\n\t"
+        "rjmp %x1" ::"i"(kOk), "i"(line_P));
+}
 
 // "ok pscontrol <version> p<protocol> <chip>": `version` and the greeting
 const char* ident() { return line_P(kIdent); }
 
-void err(Err code) {
-    line_err(uint8_t(code));
-    line_end();
+__attribute__((naked, noinline, noclone)) void err(Err) {
+    asm("rcall %x0\n\t"
+        "rjmp %x1" ::"i"(line_err), "i"(line_end));
 }
 
 // " name=value"
 void put_param(ParamId id) {
-    line_c(' ');
+    line_space();
     line_P(param_name(id));
     line_c('=');
     put_param_value(id);
@@ -104,7 +110,7 @@ uint8_t split(char* s, char* w[4]) {
 void slot_reply(const char* what, uint8_t slot, uint16_t seq) {
     ok();
     line_P(what);
-    line_u16(slot);
+    line_u8(slot);
     line_P(PSTR(" seq="));
     line_u16(seq);
     line_end();
@@ -184,12 +190,12 @@ void status_piece(Shell& sh, uint8_t piece) {
 void event_line(const Event& e) {
     line_P(PSTR("ev "));
     line_u16(e.seq);
-    line_c(' ');
+    line_space();
     line_u(e.sample);
-    line_c(' ');
-    line_u16(uint8_t(e.kind));
-    line_c(' ');
-    line_u16(e.arg);
+    line_space();
+    line_u8(uint8_t(e.kind));
+    line_space();
+    line_u8(e.arg);
     line_end();
 }
 
@@ -228,7 +234,7 @@ void job_step(Shell& sh) {
             if (events_list_next(e)) return;  // one more (job_n)
             ok();
             line_P(PSTR(" events="));
-            line_u16(n);
+            line_u8(n);
             line_end();
             return list_from_start(sh, j_list);
         default:  // j_list

@@ -10,9 +10,11 @@ extern char* g_text_to;  // nullptr: the UART; else the next character's place (
 // A string in flash; returns the address after its NUL, the next of "\0"-separated strings.
 const char* line_P(const char* flash_s);
 void line_c(char c);
+void line_space();  // line_c(' ') in one call (2 B less at each)
 void line_u(uint32_t v);  // decimal
 // the same for a 16-bit number: one zero extension here, not at every call
 __attribute__((noinline)) void line_u16(uint16_t v);
+void line_u8(uint8_t v);  // the same for a byte
 void line_fixed(uint32_t v, uint8_t decimals);  // v / 10^decimals with its decimals ("0.037")
 void line_i(int16_t v);
 void line_end();          // CR LF
