@@ -27,9 +27,22 @@ void line_c(char c) { uart_put(c); }
 #define line_c_function uart_put
 #endif
 
-const char* line_P(const char* s) {
-    for (char c; (c = char(psc_flash_byte(s++))) != 0;) line_c(c);
-    return s;
+// In assembler (28 B, the compiler's 30): LPM Z+, the pointer kept in Y across line_c.
+__attribute__((naked, noinline, noclone)) const char* line_P(const char*) {
+    asm("push r28\n\t"
+        "push r29\n\t"
+        "movw r30, r24\n"
+        "1: lpm r24, Z+\n\t"
+        "movw r28, r30\n\t"
+        "tst r24\n\t"
+        "breq 2f\n\t"
+        "rcall %x0\n\t"
+        "movw r30, r28\n\t"
+        "rjmp 1b\n"
+        "2: movw r24, r28\n\t"  // after the NUL: the next of "\0"-separated strings
+        "pop r29\n\t"
+        "pop r28\n\t"
+        "ret" ::"i"(line_c_function));
 }
 
 // The digits of u, the highest first, `point` of them after a '.': a recursion a digit (<= 10 deep)
