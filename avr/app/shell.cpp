@@ -154,9 +154,9 @@ void put_value(const Shell& sh, const Sample& s, uint8_t i) {
 // A data line from the step control_take_sample() gave (docs/protocol.md): n, w, y, m, e in mV, mode,
 // saturation as label:value pairs (Arduino Serial Plotter, <= 8). Never delays control: dropped while
 // the shell answers or when it does not fit, written whole or not at all (false: dropped).
-// Each pair's label, its NUL, and its value's index (a byte: v_w is 0).
-const char kDataLine[] PROGMEM = "n:\0" "\x04" ",w:\0" "\x00" ",y:\0" "\x01" ",m:\0" "\x02" ",e:\0" "\x0B"
-                                 ",mode:\0" "\x0C" ",sat:\0" "\x03";
+// Each pair's value index (a byte: v_w is 0), its label and the label's NUL.
+const char kDataLine[] PROGMEM = "\x04" "n:\0" "\x00" ",w:\0" "\x01" ",y:\0" "\x02" ",m:\0" "\x0B" ",e:\0"
+                                 "\x0C" ",mode:\0" "\x03" ",sat:";
 static_assert(v_n == 4 && v_w == 0 && v_y == 1 && v_m == 2 && v_e == 11 && v_mode == 12 && v_sat == 3,
               "kDataLine's indices");
 constexpr uint8_t kDataPairs = 7;
@@ -165,8 +165,9 @@ bool data_line(Shell& sh) {
     if (job() || flags::test(flags::kLineReady) || store_busy() || uart_tx_free() < kDataLineMax) return false;
     const char* p = kDataLine;
     for (uint8_t i = kDataPairs; i; --i) {
-        p = line_P(p);
-        put_value(sh, sh.last, pgm_read_byte(p++));
+        const uint8_t v = pgm_read_byte(p);  // the index first: p + 1 is then line_P's result (4 B less)
+        p = line_P(p + 1);
+        put_value(sh, sh.last, v);
     }
     line_end();
     return true;
