@@ -70,19 +70,25 @@ const char kCommands[] PROGMEM = "get\0set\0mode\0status\0save\0load\0defaults\0
 // command" after the same test: no test for c_none first).
 const uint8_t kArgs[c_none + 1] PROGMEM = {0x01, 0x22, 0x11, 0, 0, 0, 0, 0, 0x12, 0, 0, 0x0F};
 
-void ok() { line_P(PSTR("ok")); }
+const char kOk[] PROGMEM = "ok";
+// (naked: a tail call, which -mcall-prologues never makes; text.cpp)
+__attribute__((naked, noinline, noclone)) void ok() {
+    asm("ldi r24, lo8(%0)\n\t"
+        "ldi r25, hi8(%0)\n\t"
+        "rjmp %x1" ::"i"(kOk), "i"(line_P));
+}
 
 // "ok pscontrol <version> p<protocol> <chip>": `version` and the greeting
 const char* ident() { return line_P(kIdent); }
 
-void err(Err code) {
-    line_err(uint8_t(code));
-    line_end();
+__attribute__((naked, noinline, noclone)) void err(Err) {
+    asm("rcall %x0\n\t"
+        "rjmp %x1" ::"i"(line_err), "i"(line_end));
 }
 
 // " name=value"
 void put_param(ParamId id) {
-    line_c(' ');
+    line_space();
     line_P(param_name(id));
     line_c('=');
     put_param_value(id);
@@ -104,7 +110,7 @@ uint8_t split(char* s, char* w[4]) {
 void slot_reply(const char* what, uint8_t slot, uint16_t seq) {
     ok();
     line_P(what);
-    line_u16(slot);
+    line_u8(slot);
     line_P(PSTR(" seq="));
     line_u16(seq);
     line_end();
@@ -148,9 +154,9 @@ void put_value(const Shell& sh, const Sample& s, uint8_t i) {
 // A data line from the step control_take_sample() gave (docs/protocol.md): n, w, y, m, e in mV, mode,
 // saturation as label:value pairs (Arduino Serial Plotter, <= 8). Never delays control: dropped while
 // the shell answers or when it does not fit, written whole or not at all (false: dropped).
-// Each pair's label, its NUL, and its value's index (a byte: v_w is 0).
-const char kDataLine[] PROGMEM = "n:\0" "\x04" ",w:\0" "\x00" ",y:\0" "\x01" ",m:\0" "\x02" ",e:\0" "\x0B"
-                                 ",mode:\0" "\x0C" ",sat:\0" "\x03";
+// Each pair's value index (a byte: v_w is 0), its label and the label's NUL.
+const char kDataLine[] PROGMEM = "\x04" "n:\0" "\x00" ",w:\0" "\x01" ",y:\0" "\x02" ",m:\0" "\x0B" ",e:\0"
+                                 "\x0C" ",mode:\0" "\x03" ",sat:";
 static_assert(v_n == 4 && v_w == 0 && v_y == 1 && v_m == 2 && v_e == 11 && v_mode == 12 && v_sat == 3,
               "kDataLine's indices");
 constexpr uint8_t kDataPairs = 7;
@@ -159,8 +165,9 @@ bool data_line(Shell& sh) {
     if (job() || flags::test(flags::kLineReady) || store_busy() || uart_tx_free() < kDataLineMax) return false;
     const char* p = kDataLine;
     for (uint8_t i = kDataPairs; i; --i) {
-        p = line_P(p);
-        put_value(sh, sh.last, pgm_read_byte(p++));
+        const uint8_t v = pgm_read_byte(p);  // the index first: p + 1 is then line_P's result (4 B less)
+        p = line_P(p + 1);
+        put_value(sh, sh.last, v);
     }
     line_end();
     return true;
@@ -184,12 +191,12 @@ void status_piece(Shell& sh, uint8_t piece) {
 void event_line(const Event& e) {
     line_P(PSTR("ev "));
     line_u16(e.seq);
-    line_c(' ');
+    line_space();
     line_u(e.sample);
-    line_c(' ');
-    line_u16(uint8_t(e.kind));
-    line_c(' ');
-    line_u16(e.arg);
+    line_space();
+    line_u8(uint8_t(e.kind));
+    line_space();
+    line_u8(e.arg);
     line_end();
 }
 
@@ -228,7 +235,7 @@ void job_step(Shell& sh) {
             if (events_list_next(e)) return;  // one more (job_n)
             ok();
             line_P(PSTR(" events="));
-            line_u16(n);
+            line_u8(n);
             line_end();
             return list_from_start(sh, j_list);
         default:  // j_list
