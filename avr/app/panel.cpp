@@ -25,12 +25,13 @@ const ParamId kScreenParam[] PROGMEM = {ParamId::m,  ParamId::w,    ParamId::kr,
                                         ParamId::mode, ParamId::m,  ParamId::m};
 constexpr uint8_t kDashboard = 0, kSave = sizeof kScreenParam - 1, kScreens = kSave + 1;
 
-// The power-on sequence (HD44780 datasheet, figure 24) after kPowerOnSteps, a nibble a step (0xFF: a
-// step without): 3 (then >= 4.1 ms), 3 (>= 100 us), 3, 2: 4-bit; then function set 0x28 (2 lines),
-// display on 0x0C (no cursor), entry mode 0x06. No clear: every character is written anyway.
+// The power-on sequence (HD44780 datasheet, figure 24) after kPowerOnSteps, a nibble a step: 3 (then
+// >= 4.1 ms: 6 steps), then from kBootRest 3 (>= 100 us), 3, 2: 4-bit; then function set 0x28 (2 lines),
+// display on 0x0C (no cursor), entry mode 0x06. No clear: every character is written anyway. (The first
+// 3 by itself, not wait entries in the table: 2 B smaller.)
 constexpr uint8_t kPowerOnSteps = 50;  // > 40 ms after the supply (15 ms at 4.5 V)
-const uint8_t kBoot[] PROGMEM = {3, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 3, 3, 2, 2, 8, 0, 0xC, 0, 6};
-constexpr uint8_t kBootSteps = kPowerOnSteps + sizeof kBoot;
+const uint8_t kBoot[] PROGMEM = {3, 3, 2, 2, 8, 0, 0xC, 0, 6};
+constexpr uint8_t kBootRest = kPowerOnSteps + 6, kBootSteps = kBootRest + sizeof kBoot;
 
 const char kModeWords[] PROGMEM = "MAN \0AUTO ";
 
@@ -148,10 +149,8 @@ void lcd_step(Panel& p) {
     const uint8_t s = p.boot;
     if (s < kBootSteps) {
         p.boot = uint8_t(s + 1);
-        if (s >= kPowerOnSteps) {
-            const uint8_t n = pgm_read_byte(&kBoot[s - kPowerOnSteps]);
-            if (n < 16) lcd_nibble(n);
-        }
+        if (s == kPowerOnSteps) lcd_nibble(3);
+        else if (s >= kBootRest) lcd_nibble(pgm_read_byte(&kBoot[s - kBootRest]));
         return;
     }
     const uint8_t n = p.left;
@@ -164,15 +163,17 @@ void lcd_step(Panel& p) {
 
 void panel_init() {
     lcd_init();
-    g_p.lcd[0] = char(0x80);   // set DDRAM address: line 1
-    g_p.lcd[17] = char(0xC0);  // line 2
-    g_p.id = ParamId::m;       // the dashboard's
+    Panel& p = panel();
+    p.lcd[0] = char(0x80);   // set DDRAM address: line 1
+    p.lcd[17] = char(0xC0);  // line 2
+    p.id = ParamId::m;       // the dashboard's
 }
 
 __attribute__((noinline)) void panel_service() {  // one symbol: bench_firmware times it
     Panel& p = panel();
     // A step a tick: the sampler's millisecond phase (its low byte: one atomic read) has moved on.
-    const uint8_t phase = uint8_t(sampler_detail::g_s.phase);
+    // (the low byte alone, not the volatile word's two loads: 6 B)
+    const uint8_t phase = *reinterpret_cast<const volatile uint8_t*>(&sampler_detail::g_s.phase);
     if (phase == p.phase) return;
     p.phase = phase;
     const uint8_t t = ++p.tick;
@@ -198,6 +199,7 @@ __attribute__((noinline)) void panel_service() {  // one symbol: bench_firmware 
 }
 
 void panel_saved(uint8_t err) {
-    show_note(g_p, err);
-    g_p.field = 0;
+    Panel& p = panel();
+    show_note(p, err);
+    p.field = 0;
 }
