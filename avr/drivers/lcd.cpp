@@ -31,8 +31,8 @@ void lcd_nibble(uint8_t n) {
 }
 
 void lcd_write(uint8_t b, bool data) {
+    PORTD &= uint8_t(~kRs);  // (low, then high for a character: 4 B smaller; E is low, RS is not read)
     if (data) PORTD |= kRs;
-    else PORTD &= uint8_t(~kRs);
     lcd_nibble(uint8_t(__builtin_avr_swap(b) & 0x0F));  // high nibble first
     lcd_nibble(uint8_t(b & 0x0F));  // E's cycle (>= 1 us from rise to rise) is the nibble's code in between
 }
