@@ -22,7 +22,7 @@ void lcd_nibble(uint8_t n) {
     DDRC = kData;
     PORTD |= kE;
     // E high >= 450 ns: 4 cycles at 8 MHz with the CBI's own (tEH; the data set up long before)
-    asm volatile("nop\n\tnop\n\tnop");
+    asm volatile("rjmp .+0\n\tnop");  // (3 cycles in 4 B: RJMP to the next instruction takes 2)
     PORTD &= uint8_t(~kE);
     // the data lines back to inputs with pull-ups (the buttons' idle level; the LCD ignores them while E
     // is low), also between a byte's nibbles
