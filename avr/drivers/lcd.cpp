@@ -18,7 +18,7 @@ void lcd_init() {
 }
 
 void lcd_nibble(uint8_t n) {
-    PORTC = n;
+    PORTC = uint8_t(n & kData);  // (the mask here once, not at each caller)
     DDRC = kData;
     PORTD |= kE;
     // E high >= 450 ns: 4 cycles at 8 MHz with the CBI's own (tEH; the data set up long before)
@@ -33,6 +33,6 @@ void lcd_nibble(uint8_t n) {
 void lcd_write(uint8_t b, bool data) {
     PORTD &= uint8_t(~kRs);  // (low, then high for a character: 4 B smaller; E is low, RS is not read)
     if (data) PORTD |= kRs;
-    lcd_nibble(uint8_t(__builtin_avr_swap(b) & 0x0F));  // high nibble first
-    lcd_nibble(uint8_t(b & 0x0F));  // E's cycle (>= 1 us from rise to rise) is the nibble's code in between
+    lcd_nibble(__builtin_avr_swap(b));  // high nibble first
+    lcd_nibble(b);  // E's cycle (>= 1 us from rise to rise) is the nibble's code in between
 }
