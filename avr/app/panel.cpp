@@ -43,7 +43,7 @@ struct Panel {
     uint8_t phase;      // the sampler's phase (ms since the last sampling instant, low byte) at this step
     uint8_t tick;       // steps, wrapping: a reading of the buttons every 8, a refresh every 256
     uint8_t boot;       // steps of the power-on sequence so far
-    uint8_t left;       // bytes of lcd[] still to send: all 34 (from the first) after each print
+    uint8_t sent;       // bytes of lcd[] sent: 0 (all again, from the first) after each print; 34: done
     uint8_t shown;      // the screen
     ParamId id;         // its parameter (the dashboard's: m, moved in manual)
     uint8_t field;      // the next field to print, in half lines (0..3; 4: done)
@@ -141,7 +141,7 @@ void print_field(Panel& p, uint8_t h) {
         put_param_value(p.id);
     }
     g_text_to = nullptr;
-    p.left = sizeof p.lcd;
+    p.sent = 0;
 }
 
 // A nibble of the power-on sequence, then a byte of the screen while it has changed
@@ -153,10 +153,10 @@ void lcd_step(Panel& p) {
         else if (s >= kBootRest) lcd_nibble(pgm_read_byte(&kBoot[s - kBootRest]));
         return;
     }
-    const uint8_t n = p.left;
-    if (!n) return;
-    p.left = uint8_t(n - 1);
-    const uint8_t c = uint8_t(p.lcd[sizeof p.lcd - n]);
+    const uint8_t i = p.sent;
+    if (i >= sizeof p.lcd) return;
+    p.sent = uint8_t(i + 1);
+    const uint8_t c = uint8_t(p.lcd[i]);
     lcd_write(c, !(c & 0x80));
 }
 }  // namespace
