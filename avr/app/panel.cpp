@@ -43,7 +43,8 @@ struct Panel {
     uint8_t phase;      // the sampler's phase (ms since the last sampling instant, low byte) at this step
     uint8_t tick;       // steps, wrapping: a reading of the buttons every 8, a refresh every 256
     uint8_t boot;       // steps of the power-on sequence so far
-    uint8_t sent;       // bytes of lcd[] sent: 0 (all again, from the first) after each print; 34: done
+    uint8_t sent;       // bytes of lcd[] sent: 0 (all again) after each print; 34: done. (0 at reset too:
+                        // the dashboard is printed in the first steps, long before the power-on sequence ends)
     uint8_t shown;      // the screen
     ParamId id;         // its parameter (the dashboard's: m, moved in manual)
     uint8_t field;      // the next field to print, in half lines (0..3; 4: done)
