@@ -18,11 +18,11 @@ void lcd_init() {
 }
 
 void lcd_nibble(uint8_t n) {
-    PORTC = n;
+    PORTC = uint8_t(n & kData);  // (the mask here once, not at each caller)
     DDRC = kData;
     PORTD |= kE;
     // E high >= 450 ns: 4 cycles at 8 MHz with the CBI's own (tEH; the data set up long before)
-    asm volatile("nop\n\tnop\n\tnop");
+    asm volatile("rjmp .+0\n\tnop");  // (3 cycles in 4 B: RJMP to the next instruction takes 2)
     PORTD &= uint8_t(~kE);
     // the data lines back to inputs with pull-ups (the buttons' idle level; the LCD ignores them while E
     // is low), also between a byte's nibbles
@@ -31,8 +31,8 @@ void lcd_nibble(uint8_t n) {
 }
 
 void lcd_write(uint8_t b, bool data) {
+    PORTD &= uint8_t(~kRs);  // (low, then high for a character: 4 B smaller; E is low, RS is not read)
     if (data) PORTD |= kRs;
-    else PORTD &= uint8_t(~kRs);
-    lcd_nibble(uint8_t(__builtin_avr_swap(b) & 0x0F));  // high nibble first
-    lcd_nibble(uint8_t(b & 0x0F));  // E's cycle (>= 1 us from rise to rise) is the nibble's code in between
+    lcd_nibble(__builtin_avr_swap(b));  // high nibble first
+    lcd_nibble(b);  // E's cycle (>= 1 us from rise to rise) is the nibble's code in between
 }
