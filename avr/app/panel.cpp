@@ -178,17 +178,19 @@ __attribute__((noinline)) void panel_service() {  // one symbol: bench_firmware 
     if (phase == p.phase) return;
     p.phase = phase;
     const uint8_t t = ++p.tick;
-    // first: the lines have been inputs since the last LCD byte
-    const uint8_t b = t & 7 ? 0 : buttons_step();
+    if (!(t & 7)) {
+        // before the LCD byte: the lines have been inputs since the last one
+        const uint8_t b = buttons_step();
+        if (b) {
+            act(p, b);
+            p.field = 0;  // printed again at once
+        }
+        if (!t) {  // every 256 ms
+            p.field = 0;
+            if (p.note_left) --p.note_left;
+        }
+    }
     lcd_step(p);
-    if (b) {
-        act(p, b);
-        p.field = 0;  // printed again at once
-    }
-    if (!t) {  // every 256 ms
-        p.field = 0;
-        if (p.note_left) --p.note_left;
-    }
     // A field (up to ~0.3 ms: a number's digits) is printed just after a tick, so it ends long before the
     // next one, and not in the millisecond of a sampling instant (phase 0: the conversion ends and the
     // control step runs in it): the panel never delays a control update.
