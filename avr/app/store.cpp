@@ -31,7 +31,9 @@ uint16_t scan(StoreState& st) {
         const bool blank = ee_read(slot_address(i), r, kRecordSize) == 0xFF;
         const RecordStatus status = check_record(r, blank);
         const uint16_t seq = record_seq(r);
-        bad = uint8_t(bad >> 1);  // slot 0's bit moves to bit 0 as slot 1's comes in at bit 1
+        // slot 0's bit moves to bit 0 as slot 1's comes in at bit 1; LSR in asm: the compiler shifts the
+        // byte as a 16-bit int (5 instructions)
+        asm("lsr %0" : "+r"(bad));
         if (status != RecordStatus::ok && status != RecordStatus::blank) bad |= 2;
         if (status == RecordStatus::ok && (newest < 0 || seq_newer(seq, newest_seq))) {  // newest_slot()
             newest = int8_t(i);
