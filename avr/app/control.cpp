@@ -11,13 +11,13 @@ namespace {
 constexpr uint16_t kSatEventMs = 10000;  // EEPROM wear: <= 8640 ring writes a day
 
 // eps * T_v in ms, rounded; eps in thousandths 0..1000, T_v 1..10000 ms
-constexpr uint16_t delay_of(uint16_t eps, uint16_t tv_ms) { return muldiv(eps, tv_ms, 500, 1000); }
+uint16_t delay_of(uint16_t eps, uint16_t tv_ms) { return muldiv(eps, tv_ms, 500, 1000); }
 
 constexpr bool delay_exact() {
     const uint32_t tvs[] = {1, 5, 37, 110, 999, 9999, 10000};
     for (uint32_t eps = 0; eps <= 1000; ++eps)
         for (uint32_t tv : tvs)
-            if (delay_of(uint16_t(eps), uint16_t(tv)) != (eps * tv + 500) / 1000) return false;
+            if (muldiv_c(uint16_t(eps), uint16_t(tv), 500, 1000) != (eps * tv + 500) / 1000) return false;  // delay_of
     return true;
 }
 static_assert(delay_exact(), "the division-free delay equals the plain formula");

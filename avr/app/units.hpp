@@ -7,8 +7,8 @@
 
 // (a * b + add) / d for d < 2^15 and a quotient below 2^16, the division bit by bit (restoring, on a
 // 16-bit remainder): the image links no 32-bit division routine (libgcc's take ~110 B). For parameter
-// changes only (16 steps).
-__attribute__((noinline)) constexpr uint16_t muldiv(uint16_t a, uint16_t b, uint16_t add, uint16_t d) {
+// changes only (16 steps). The C version: the host's muldiv and the compile-time checks.
+constexpr uint16_t muldiv_c(uint16_t a, uint16_t b, uint16_t add, uint16_t d) {
     // the remainder (high half, < d) and the quotient bits (low half) shift as one 32-bit number: four
     // shift instructions (as two 16-bit halves the compiler's took 22 B)
     uint32_t n = uint32_t(a) * b + add;
@@ -20,9 +20,37 @@ __attribute__((noinline)) constexpr uint16_t muldiv(uint16_t a, uint16_t b, uint
     return uint16_t(n);
 }
 
+#if defined(__AVR__)
+// The same loop in assembler: d subtracted from the upper half only (the compiler made d << 16 in four
+// more registers and subtracted all four bytes: 16 B)
+__attribute__((noinline)) inline uint16_t muldiv(uint16_t a, uint16_t b, uint16_t add, uint16_t d) {
+    uint32_t n = uint32_t(a) * b + add;
+    uint8_t i = 16;
+    asm("1: lsl %A[n]\n\t"
+        "rol %B[n]\n\t"
+        "rol %C[n]\n\t"
+        "rol %D[n]\n\t"
+        "cp %C[n], %A[d]\n\t"
+        "cpc %D[n], %B[d]\n\t"
+        "brcs 2f\n\t"
+        "sub %C[n], %A[d]\n\t"
+        "sbc %D[n], %B[d]\n\t"
+        "ori %A[n], 1\n"
+        "2: dec %[i]\n\t"
+        "brne 1b"
+        : [n] "+d"(n), [i] "+r"(i)
+        : [d] "r"(d));
+    return uint16_t(n);
+}
+#define PSC_UNITS_CONSTEXPR inline
+#else
+constexpr uint16_t muldiv(uint16_t a, uint16_t b, uint16_t add, uint16_t d) { return muldiv_c(a, b, add, d); }
+#define PSC_UNITS_CONSTEXPR constexpr
+#endif
+
 // counts -> millivolts, (c * 5000 + 512) / 1024 for 0..4364 counts, by muldiv with the common factor 8
 // taken out (its own arithmetic took 32 B more; ~250 cycles, a few a data line).
 // (uint16_t: the int16_t counts of a Sample without a sign extension to 32 bits at each call)
-__attribute__((noinline)) constexpr uint16_t counts_to_mv(uint16_t c) { return muldiv(c, 625, 64, 128); }
+__attribute__((noinline)) PSC_UNITS_CONSTEXPR uint16_t counts_to_mv(uint16_t c) { return muldiv(c, 625, 64, 128); }
 // millivolts 0..5000 -> counts, (mv * 1024 + 2500) / 5000 with the common factor 4 taken out
-__attribute__((noinline)) constexpr int16_t mv_to_counts(uint16_t mv) { return int16_t(muldiv(mv, 256, 625, 1250)); }
+__attribute__((noinline)) PSC_UNITS_CONSTEXPR int16_t mv_to_counts(uint16_t mv) { return int16_t(muldiv(mv, 256, 625, 1250)); }
