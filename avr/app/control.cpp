@@ -60,8 +60,8 @@ Status configure(Control& c, const ParamSet& p) {
 
 // The set's values by displacement from one pointer the compiler cannot see through (LDD, 2 B a byte),
 // not an address worked out again for each parameter
-const ParamSet& params_of(const Control& c) {
-    const ParamSet* p = &c.params;
+ParamSet& params_of(Control& c) {
+    ParamSet* p = &c.params;
     asm("" : "+r"(p));
     return *p;
 }
@@ -69,7 +69,7 @@ uint16_t param16(const ParamSet& p, ParamId id) { return uint16_t(p.get(id)); }
 
 // The sampler, the setpoint, the mode and the manual output follow the set in force.
 void apply(Control& c) {
-    const ParamSet& p = params_of(c);
+    ParamSet& p = params_of(c);
     const uint16_t tv = param16(p, ParamId::tv);
     c.tv_ms = tv;
     static_assert(uint8_t(SetpointSource::command) == 0 && uint8_t(SetpointSource::potentiometer) == 1,
@@ -82,7 +82,7 @@ void apply(Control& c) {
     const bool to_manual = uint8_t(c.ctl.mode()) > uint8_t(mode);  // automatic -> manual
     c.ctl.set_mode(mode);
     if (to_manual)  // bumpless: the manual output starts where automatic left it
-        c.params.set(ParamId::m, counts_to_mv(uint16_t(c.ctl.manual_output())));
+        p.v[uint8_t(ParamId::m)] = counts_to_mv(uint16_t(c.ctl.manual_output()));  // STDs (set(): 12 B)
     else
         c.ctl.set_manual_output(mv_to_counts(param16(p, ParamId::m)));
 }

@@ -42,15 +42,26 @@ __attribute__((noinline)) inline uint16_t muldiv(uint16_t a, uint16_t b, uint16_
         : [d] "r"(d));
     return uint16_t(n);
 }
-#define PSC_UNITS_CONSTEXPR inline
 #else
 constexpr uint16_t muldiv(uint16_t a, uint16_t b, uint16_t add, uint16_t d) { return muldiv_c(a, b, add, d); }
-#define PSC_UNITS_CONSTEXPR constexpr
 #endif
 
 // counts -> millivolts, (c * 5000 + 512) / 1024 for 0..4364 counts, by muldiv with the common factor 8
 // taken out (its own arithmetic took 32 B more; ~250 cycles, a few a data line).
 // (uint16_t: the int16_t counts of a Sample without a sign extension to 32 bits at each call)
-__attribute__((noinline)) PSC_UNITS_CONSTEXPR uint16_t counts_to_mv(uint16_t c) { return muldiv(c, 625, 64, 128); }
 // millivolts 0..5000 -> counts, (mv * 1024 + 2500) / 5000 with the common factor 4 taken out
-__attribute__((noinline)) PSC_UNITS_CONSTEXPR int16_t mv_to_counts(uint16_t mv) { return int16_t(muldiv(mv, 256, 625, 1250)); }
+#if defined(__AVR__)
+// The constants loaded and muldiv jumped to (the compiler makes it a call and a return: 2 B each);
+// a, the argument, is already in muldiv's first register pair
+__attribute__((naked, noinline)) inline uint16_t counts_to_mv(uint16_t) {
+    asm volatile("ldi r22, lo8(625)\n\tldi r23, hi8(625)\n\tldi r20, 64\n\tldi r21, 0\n\t"
+                 "ldi r18, 128\n\tldi r19, 0\n\trjmp %x0" ::"i"(muldiv));
+}
+__attribute__((naked, noinline)) inline int16_t mv_to_counts(uint16_t) {
+    asm volatile("ldi r22, 0\n\tldi r23, 1\n\tldi r20, lo8(625)\n\tldi r21, hi8(625)\n\t"
+                 "ldi r18, lo8(1250)\n\tldi r19, hi8(1250)\n\trjmp %x0" ::"i"(muldiv));
+}
+#else
+constexpr uint16_t counts_to_mv(uint16_t c) { return muldiv(c, 625, 64, 128); }
+constexpr int16_t mv_to_counts(uint16_t mv) { return int16_t(muldiv(mv, 256, 625, 1250)); }
+#endif
