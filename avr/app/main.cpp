@@ -42,8 +42,8 @@ ParamSet boot_params() {
     StoreState st;
     const bool loaded = store_load(p, st);
     const uint8_t bad = st.bad;
-    if (bad) event(EventKind::eeprom_corrupt, bad);
-    else if (!loaded) event(EventKind::eeprom_blank);
+    // one call: eeprom_blank's argument is 0 (bad is 0 then)
+    if (bad || !loaded) event(bad ? EventKind::eeprom_corrupt : EventKind::eeprom_blank, bad);
     if (!loaded) default_params(p);
     return p;
 }
