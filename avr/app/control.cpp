@@ -118,13 +118,15 @@ Status control_set(ParamId id, int32_t raw) {
         }
     }
     apply(c);
-    // the mode's event from the set's byte (0..1, range-checked by both callers), not from raw: raw is
+    // the mode's event from the mode byte (0..1, range-checked by both callers), not from raw: raw is
     // then dead after the set, and the function saves fewer registers
     static_assert(uint8_t(EventKind::mode_manual) == uint8_t(EventKind::mode_auto) + 1, "6 - mode");
     EventKind k = EventKind::param_changed;
     uint8_t arg = uint8_t(id);
     if (id == ParamId::mode) {
-        k = EventKind(uint8_t(EventKind::mode_manual) - uint8_t(c.params.get(ParamId::mode)));
+        // the controller's mode byte (apply() has set it from the set's): LDD at Z+57, where the set's
+        // byte is past LDD's reach (4 B)
+        k = EventKind(uint8_t(EventKind::mode_manual) - uint8_t(c.ctl.mode()));
         arg = 0;
     }
     event(k, arg);
