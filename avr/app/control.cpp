@@ -139,7 +139,11 @@ Status control_replace(const ParamSet& p) {
     if (err != Status::ok) return err;
     c.params = p;
     apply(c);
-    return Status::ok;
+    // Status::ok loaded by an LDI it cannot see into: otherwise the compiler keeps err (0 here) in a
+    // saved register across apply() to return it (6 B)
+    uint8_t ok;
+    asm("ldi %0, %1" : "=d"(ok) : "n"(uint8_t(Status::ok)));
+    return Status(ok);
 }
 
 __attribute__((noinline)) void control_service() {
