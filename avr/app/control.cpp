@@ -26,7 +26,6 @@ static_assert(delay_exact(), "the division-free delay equals the plain formula")
 // What a sample needs is worked out when the set changes, not every sample.
 struct Control {  // the small fields first: LDD/STD reach displacements up to 63
     int16_t w;          // the UART setpoint in counts
-    uint8_t pot;        // 1: the setpoint comes from the potentiometer (wsrc's byte: no bool to make)
     uint16_t tv_ms;
     uint16_t quiet_ms;  // since the last saturation event, counting up to kSatEventMs
     Sample last;        // flags::kStepFresh: not taken yet
@@ -74,8 +73,9 @@ void apply(Control& c) {
     c.tv_ms = tv;
     static_assert(uint8_t(SetpointSource::command) == 0 && uint8_t(SetpointSource::potentiometer) == 1,
                   "wsrc (0..1, range-checked before it gets here) is the flag");
-    c.pot = uint8_t(p.get(ParamId::wsrc));  // the byte as it is, 0 or 1 (no 16-bit compare)
-    sampler_configure(tv, delay_of(param16(p, ParamId::eps), tv), c.pot);
+    // the byte as it is, 0 or 1 (no 16-bit compare); the sampler's kReadPot flag, set from it, is also
+    // the setpoint source for control_service()
+    sampler_configure(tv, delay_of(param16(p, ParamId::eps), tv), uint8_t(p.get(ParamId::wsrc)));
     c.w = mv_to_counts(param16(p, ParamId::w));
     const Mode mode = Mode(uint8_t(p.get(ParamId::mode)));  // 0..1 (range-checked): Mode's values
     static_assert(uint8_t(Mode::manual) == 0 && uint8_t(Mode::automatic) == 1, "Mode's values");
@@ -152,7 +152,7 @@ __attribute__((noinline)) void control_service() {
     Control& c = state();
     Sample& s = c.last;
     events_note_sample(++s.n);
-    s.w = c.pot ? int16_t(r.pot) : c.w;
+    s.w = flags::test(flags::kReadPot) ? int16_t(r.pot) : c.w;  // SBIS (a byte of its own: LDD, TST)
     s.y = int16_t(r.y);
     const int8_t sat_before = s.sat;  // the controller's saturation after the last update
     s.u = c.ctl.update(s.w, s.y);
