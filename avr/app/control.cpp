@@ -166,12 +166,18 @@ __attribute__((noinline)) void control_service() {
     if (c.quiet_ms < kSatEventMs) c.quiet_ms = uint16_t(c.quiet_ms + c.tv_ms);  // T_v <= 10 s: no overflow
     if (sat != sat_before && c.quiet_ms >= kSatEventMs) {
         c.quiet_ms = 0;
-        EventKind k = EventKind::sat_left;  // sat 0; +1 high, -1 low (a bit test, not a second compare)
-        if (sat) {
-            k = EventKind::sat_high;
-            if (sat < 0) k = EventKind::sat_low;
-        }
-        event(k);
+        // sat 0: left; +1 high, -1 (0xFF) low: bit 0 says saturated, bit 7 low. SBRC/LDI pairs (as
+        // reset_cause's decode), no branches (the compiler's: 16 B)
+        uint8_t k;
+        asm("ldi  %[k], %[left]\n\t"
+            "sbrc %[sat], 0\n\t"
+            "ldi  %[k], %[high]\n\t"
+            "sbrc %[sat], 7\n\t"
+            "ldi  %[k], %[low]"
+            : [k] "=&d"(k)
+            : [sat] "r"(sat), [left] "n"(uint8_t(EventKind::sat_left)), [high] "n"(uint8_t(EventKind::sat_high)),
+              [low] "n"(uint8_t(EventKind::sat_low)));
+        event(EventKind(k));
     }
     flags::set(flags::kStepFresh);
 }
