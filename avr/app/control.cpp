@@ -11,13 +11,13 @@ namespace {
 constexpr uint16_t kSatEventMs = 10000;  // EEPROM wear: <= 8640 ring writes a day
 
 // eps * T_v in ms, rounded; eps in thousandths 0..1000, T_v 1..10000 ms
-constexpr uint16_t delay_of(uint16_t eps, uint16_t tv_ms) { return muldiv(eps, tv_ms, 500, 1000); }
+uint16_t delay_of(uint16_t eps, uint16_t tv_ms) { return muldiv(eps, tv_ms, 500, 1000); }
 
 constexpr bool delay_exact() {
     const uint32_t tvs[] = {1, 5, 37, 110, 999, 9999, 10000};
     for (uint32_t eps = 0; eps <= 1000; ++eps)
         for (uint32_t tv : tvs)
-            if (delay_of(uint16_t(eps), uint16_t(tv)) != (eps * tv + 500) / 1000) return false;
+            if (muldiv_c(uint16_t(eps), uint16_t(tv), 500, 1000) != (eps * tv + 500) / 1000) return false;  // delay_of
     return true;
 }
 static_assert(delay_exact(), "the division-free delay equals the plain formula");
@@ -26,7 +26,6 @@ static_assert(delay_exact(), "the division-free delay equals the plain formula")
 // What a sample needs is worked out when the set changes, not every sample.
 struct Control {  // the small fields first: LDD/STD reach displacements up to 63
     int16_t w;          // the UART setpoint in counts
-    uint8_t pot;        // 1: the setpoint comes from the potentiometer (wsrc's byte: no bool to make)
     uint16_t tv_ms;
     uint16_t quiet_ms;  // since the last saturation event, counting up to kSatEventMs
     Sample last;        // flags::kStepFresh: not taken yet
@@ -60,8 +59,8 @@ Status configure(Control& c, const ParamSet& p) {
 
 // The set's values by displacement from one pointer the compiler cannot see through (LDD, 2 B a byte),
 // not an address worked out again for each parameter
-const ParamSet& params_of(const Control& c) {
-    const ParamSet* p = &c.params;
+ParamSet& params_of(Control& c) {
+    ParamSet* p = &c.params;
     asm("" : "+r"(p));
     return *p;
 }
@@ -69,20 +68,21 @@ uint16_t param16(const ParamSet& p, ParamId id) { return uint16_t(p.get(id)); }
 
 // The sampler, the setpoint, the mode and the manual output follow the set in force.
 void apply(Control& c) {
-    const ParamSet& p = params_of(c);
+    ParamSet& p = params_of(c);
     const uint16_t tv = param16(p, ParamId::tv);
     c.tv_ms = tv;
     static_assert(uint8_t(SetpointSource::command) == 0 && uint8_t(SetpointSource::potentiometer) == 1,
                   "wsrc (0..1, range-checked before it gets here) is the flag");
-    c.pot = uint8_t(p.get(ParamId::wsrc));  // the byte as it is, 0 or 1 (no 16-bit compare)
-    sampler_configure(tv, delay_of(param16(p, ParamId::eps), tv), c.pot);
+    // the byte as it is, 0 or 1 (no 16-bit compare); the sampler's kReadPot flag, set from it, is also
+    // the setpoint source for control_service()
+    sampler_configure(tv, delay_of(param16(p, ParamId::eps), tv), uint8_t(p.get(ParamId::wsrc)));
     c.w = mv_to_counts(param16(p, ParamId::w));
     const Mode mode = Mode(uint8_t(p.get(ParamId::mode)));  // 0..1 (range-checked): Mode's values
     static_assert(uint8_t(Mode::manual) == 0 && uint8_t(Mode::automatic) == 1, "Mode's values");
     const bool to_manual = uint8_t(c.ctl.mode()) > uint8_t(mode);  // automatic -> manual
     c.ctl.set_mode(mode);
     if (to_manual)  // bumpless: the manual output starts where automatic left it
-        c.params.set(ParamId::m, counts_to_mv(uint16_t(c.ctl.manual_output())));
+        p.v[uint8_t(ParamId::m)] = counts_to_mv(uint16_t(c.ctl.manual_output()));  // STDs (set(): 12 B)
     else
         c.ctl.set_manual_output(mv_to_counts(param16(p, ParamId::m)));
 }
@@ -118,13 +118,15 @@ Status control_set(ParamId id, int32_t raw) {
         }
     }
     apply(c);
-    // the mode's event from the set's byte (0..1, range-checked by both callers), not from raw: raw is
+    // the mode's event from the mode byte (0..1, range-checked by both callers), not from raw: raw is
     // then dead after the set, and the function saves fewer registers
     static_assert(uint8_t(EventKind::mode_manual) == uint8_t(EventKind::mode_auto) + 1, "6 - mode");
     EventKind k = EventKind::param_changed;
     uint8_t arg = uint8_t(id);
     if (id == ParamId::mode) {
-        k = EventKind(uint8_t(EventKind::mode_manual) - uint8_t(c.params.get(ParamId::mode)));
+        // the controller's mode byte (apply() has set it from the set's): LDD at Z+57, where the set's
+        // byte is past LDD's reach (4 B)
+        k = EventKind(uint8_t(EventKind::mode_manual) - uint8_t(c.ctl.mode()));
         arg = 0;
     }
     event(k, arg);
@@ -137,7 +139,11 @@ Status control_replace(const ParamSet& p) {
     if (err != Status::ok) return err;
     c.params = p;
     apply(c);
-    return Status::ok;
+    // Status::ok loaded by an LDI it cannot see into: otherwise the compiler keeps err (0 here) in a
+    // saved register across apply() to return it (6 B)
+    uint8_t ok;
+    asm("ldi %0, %1" : "=d"(ok) : "n"(uint8_t(Status::ok)));
+    return Status(ok);
 }
 
 __attribute__((noinline)) void control_service() {
@@ -146,7 +152,7 @@ __attribute__((noinline)) void control_service() {
     Control& c = state();
     Sample& s = c.last;
     events_note_sample(++s.n);
-    s.w = c.pot ? int16_t(r.pot) : c.w;
+    s.w = flags::test(flags::kReadPot) ? int16_t(r.pot) : c.w;  // SBIS (a byte of its own: LDD, TST)
     s.y = int16_t(r.y);
     const int8_t sat_before = s.sat;  // the controller's saturation after the last update
     s.u = c.ctl.update(s.w, s.y);
@@ -160,12 +166,18 @@ __attribute__((noinline)) void control_service() {
     if (c.quiet_ms < kSatEventMs) c.quiet_ms = uint16_t(c.quiet_ms + c.tv_ms);  // T_v <= 10 s: no overflow
     if (sat != sat_before && c.quiet_ms >= kSatEventMs) {
         c.quiet_ms = 0;
-        EventKind k = EventKind::sat_left;  // sat 0; +1 high, -1 low (a bit test, not a second compare)
-        if (sat) {
-            k = EventKind::sat_high;
-            if (sat < 0) k = EventKind::sat_low;
-        }
-        event(k);
+        // sat 0: left; +1 high, -1 (0xFF) low: bit 0 says saturated, bit 7 low. SBRC/LDI pairs (as
+        // reset_cause's decode), no branches (the compiler's: 16 B)
+        uint8_t k;
+        asm("ldi  %[k], %[left]\n\t"
+            "sbrc %[sat], 0\n\t"
+            "ldi  %[k], %[high]\n\t"
+            "sbrc %[sat], 7\n\t"
+            "ldi  %[k], %[low]"
+            : [k] "=&d"(k)
+            : [sat] "r"(sat), [left] "n"(uint8_t(EventKind::sat_left)), [high] "n"(uint8_t(EventKind::sat_high)),
+              [low] "n"(uint8_t(EventKind::sat_low)));
+        event(EventKind(k));
     }
     flags::set(flags::kStepFresh);
 }
