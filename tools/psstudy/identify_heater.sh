@@ -77,4 +77,7 @@ done < <(sed -n 's/^  \(euler-pid*\|bilinear-pid*\): *\(set algo .*\)$/\1: \2/p'
 [ "$laws" -eq 4 ] || fail "$laws laws' commands in tune's output, not 4"
 ps status | grep -q "mode=auto" || fail "the board is not in auto mode"
 echo "wall time $(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }') s"
-if [ -n "$keep" ]; then mkdir -p "$keep" && cp "$work/step.csv" "$work/tune.txt" "$work/tune.json" "$keep/"; fi
+# (tune.txt without the temporary directory's name, so that a regenerated study differs only where it does)
+if [ -n "$keep" ]; then
+    mkdir -p "$keep" && cp "$work/step.csv" "$work/tune.json" "$keep/" && sed "s|$work/||g" "$work/tune.txt" >"$keep/tune.txt"
+fi
