@@ -57,9 +57,12 @@ function(psc_app_limits target)
   target_link_options(${target} PRIVATE -Wl,--section-start=.data=${_data_start})
   # boot_layout.hpp's static_assert ties this number to avr-libc's FLASHEND and SPM_PAGESIZE
   target_sources(${target} PRIVATE ${PSC_ROOT}/bootloader/boot_layout_check.cpp)
-  # The image descriptor after the vector table, stamped with the image's length and CRC after linking
+  # Its own vector table and start-up code instead of the C runtime's (app_startup.S: 16 B less), then
+  # the image descriptor after the table, stamped with the image's length and CRC after linking
   # (psc_avr_image runs psstamp): psboot refuses an upload that disagrees with it (docs/bootloader.md).
-  target_sources(${target} PRIVATE ${PSC_ROOT}/bootloader/app_descriptor.S)
+  # The two in this order: the table first in flash.
+  target_link_options(${target} PRIVATE -nostartfiles)
+  target_sources(${target} PRIVATE ${PSC_ROOT}/bootloader/app_startup.S ${PSC_ROOT}/bootloader/app_descriptor.S)
   set_target_properties(${target} PROPERTIES PSC_IMAGE_DESCRIPTOR ON)
 endfunction()
 

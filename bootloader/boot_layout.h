@@ -21,10 +21,13 @@
 
 /* The validity record's words: boot_format.h. */
 
-/* The application image descriptor (boot_format.h): right after the interrupt vector table, at the
- * same place in every image for the device (0x34 on the ATmega88, 0x68 on the ATmega168/328P). At the
- * end of an upload psboot refuses to mark it valid if a descriptor is there and the flash disagrees. */
-#define BOOT_DESCRIPTOR_ADDR _VECTORS_SIZE
+/* The application's interrupt vector table ends at the ADC's vector (21), the last one it uses: its own
+ * table (app_startup.S) has these slots, not the device's 26. */
+#define BOOT_APP_VECTORS 22
+/* The application image descriptor (boot_format.h): right after that table, at the same place in every
+ * image for the device (0x2C on the ATmega88, 0x58 on the ATmega168/328P). At the end of an upload psboot
+ * refuses to mark it valid if a descriptor is there and the flash disagrees. */
+#define BOOT_DESCRIPTOR_ADDR (BOOT_APP_VECTORS * (_VECTORS_SIZE / 26))
 
 /* The hand-over, in the first SRAM bytes (SRAM survives a reset; the application's .data starts after
  * BOOT_HANDOVER_BYTES, so none of its variables lands here): a marker word, then a cause byte.

@@ -15,7 +15,6 @@ static_assert(kEventRingEntries * kEventEntrySize == 256, "8-bit offsets into th
 struct EventLog {
     Event next;      // the next event's seq and sample index: event() fills in kind and arg
     uint8_t oldest;  // the oldest queued seq's low byte: the queue and the listing's window are < 256 long
-    uint16_t lost;
     uint8_t list_seq;  // the next seq to list, its low byte (as `oldest`)
     uint8_t queue[kQueue * kEventEntrySize];
 } g_log;
@@ -54,11 +53,12 @@ void events_init() {
 }
 
 uint8_t g_event_source;
+uint16_t g_events_lost;
 
 void event(EventKind kind, uint8_t arg) {
     EventLog& l = log_by_pointer();
     if (queued_count(l) == kQueue) {
-        ++l.lost;
+        ++g_events_lost;
         return;
     }
     l.next.kind = kind;
@@ -87,7 +87,6 @@ void events_note_sample(uint32_t n) {
     s[2] = uint8_t(n >> 16);
 }
 
-uint16_t events_lost() { return g_log.lost; }
 
 // The listing, by seq: the 32 before the queue from the ring (a torn entry, or one that holds another
 // seq, is skipped), then the queue, so a just-logged event is listed too. The ring entry being

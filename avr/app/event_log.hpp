@@ -14,7 +14,8 @@ void event(pscontrol::EventKind kind);  // arg 0: one LDI here, not at each of t
 extern uint8_t g_event_source;
 void events_note_sample(uint32_t n);  // the sample index events are stamped with
 void events_service();  // starts the next EEPROM write when the writer is idle (ee_service() writes it)
-uint16_t events_lost();                                // RAM queue overflowed before they were persisted
+// events lost: the RAM queue was full (`status` reads it by address: shell.cpp's kDropCounters)
+extern uint16_t g_events_lost;
 
 // Listing: events_list_begin(), then events_list_next() until false.
 void events_list_begin();

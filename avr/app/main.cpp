@@ -50,8 +50,9 @@ ParamSet boot_params() {
 
 }  // namespace
 
-// OS_main: nothing called main, so it saves no registers.
-__attribute__((OS_main)) int main() {
+// OS_main: nothing called main, so it saves no registers. In .init9: the start-up code runs on into it
+// (app_startup.S; nothing calls it, so `used` keeps it from LTO; it never returns).
+__attribute__((OS_main, used, section(".init9"))) int main() {
     drivers_setup();  // UART, PWM, ADC, tick, sleep mode
     events_init();
     log_reset_cause();

@@ -55,10 +55,3 @@ void sampler_apply(uint16_t counts) {
     if (s.phase >= s.delay_ms) pwm_set_from_isr(counts);
     sei();
 }
-
-uint16_t sampler_overruns() {
-    cli();
-    const uint16_t v = g_s.overruns;
-    sei();
-    return v;
-}

@@ -16,7 +16,8 @@ struct Reading {
 void sampler_configure(uint16_t tv_ms, uint16_t delay_ms, bool read_pot);
 bool sampler_take(Reading& r);          // true once per new sample (main loop, interrupts on)
 void sampler_apply(uint16_t counts);    // the output for the last sample taken, 0..1024 (main loop)
-uint16_t sampler_overruns();            // samples the main loop did not take before the next one
+// samples the main loop did not take before the next one: sampler_detail::g_s.overruns, which `status`
+// reads by address with interrupts off (shell.cpp's kDropCounters)
 
 // The state the main loop and the interrupts share: the tick and ADC interrupts are in assembly
 // (drivers/tick.cpp, drivers/adc.cpp) and reach the fields by these offsets.

@@ -1,5 +1,6 @@
 #include "shell.hpp"
 
+#include <avr/interrupt.h>
 #include <avr/io.h>
 #include <avr/pgmspace.h>
 
@@ -127,9 +128,9 @@ void set_param(ParamId id, const char* value) {
     line_end();
 }
 
-// The numbers of `status` (in its order) and of data lines, by index.
-enum Value : uint8_t { v_w, v_y, v_m, v_sat, v_n, v_rx, v_tx, v_log, v_events, v_overruns, v_reset, v_e, v_mode };
-void put_value(const Shell& sh, const Sample& s, uint8_t i) {
+// The numbers of `status` and of data lines, by index (status: v_w .. v_n, the drop counters, v_reset).
+enum Value : uint8_t { v_w, v_y, v_m, v_sat, v_n, v_reset, v_e, v_mode };
+void put_value(const Sample& s, uint8_t i) {
     uint16_t u;  // most are unsigned 16-bit: one conversion at the one line_u16 below
     switch (i) {
         case v_w:
@@ -139,11 +140,6 @@ void put_value(const Shell& sh, const Sample& s, uint8_t i) {
                           "w, y, u in a row");
         case v_sat: return line_i(s.sat);
         case v_n: return line_u(s.n);  // the one number beyond 16 bits
-        case v_rx: u = uart_rx_dropped(); break;
-        case v_tx: u = uart_tx_dropped(); break;
-        case v_log: u = sh.log_dropped; break;
-        case v_events: u = events_lost(); break;
-        case v_overruns: u = sampler_overruns(); break;
         case v_reset: u = uint8_t(reset_kind()); break;
         case v_e: return line_i(int16_t(counts_to_mv(s.w) - counts_to_mv(s.y)));
         default: u = s.automatic;  // v_mode
@@ -155,9 +151,9 @@ void put_value(const Shell& sh, const Sample& s, uint8_t i) {
 // saturation as label:value pairs (Arduino Serial Plotter, <= 8). Never delays control: dropped while
 // the shell answers or when it does not fit, written whole or not at all (false: dropped).
 // Each pair's value index (a byte: v_w is 0), its label and the label's NUL.
-const char kDataLine[] PROGMEM = "\x04" "n:\0" "\x00" ",w:\0" "\x01" ",y:\0" "\x02" ",m:\0" "\x0B" ",e:\0"
-                                 "\x0C" ",mode:\0" "\x03" ",sat:";
-static_assert(v_n == 4 && v_w == 0 && v_y == 1 && v_m == 2 && v_e == 11 && v_mode == 12 && v_sat == 3,
+const char kDataLine[] PROGMEM = "\x04" "n:\0" "\x00" ",w:\0" "\x01" ",y:\0" "\x02" ",m:\0" "\x06" ",e:\0"
+                                 "\x07" ",mode:\0" "\x03" ",sat:";
+static_assert(v_n == 4 && v_w == 0 && v_y == 1 && v_m == 2 && v_e == 6 && v_mode == 7 && v_sat == 3,
               "kDataLine's indices");
 constexpr uint8_t kDataPairs = 7;
 bool data_line(Shell& sh) {
@@ -167,7 +163,7 @@ bool data_line(Shell& sh) {
     for (uint8_t i = kDataPairs; i; --i) {
         const uint8_t v = pgm_read_byte(p);  // the index first: p + 1 is then line_P's result (4 B less)
         p = line_P(p + 1);
-        put_value(sh, sh.last, v);
+        put_value(sh.last, v);
     }
     line_end();
     return true;
@@ -175,7 +171,15 @@ bool data_line(Shell& sh) {
 
 // status, a number a pass (11 pieces): "ok mode=manual w=5000 y=5000 m=5000 sat=-1 n=4294967295
 // drop=65535,65535,65535,65535,65535 reset=16" (at most 101 characters; the algorithm: get algo)
-constexpr uint8_t kStatusPieces = v_reset + 1;
+// The loss counters of drop= (rx, tx, log, events, overruns), by address: one interrupt-safe read for
+// all five (a case each in put_value cost 20 B more)
+const volatile uint16_t* const kDropCounters[] PROGMEM = {&uart_detail::g_rx_dropped, &uart_detail::g_tx_dropped,
+                                                          &g_shell.log_dropped, &g_events_lost,
+                                                          &sampler_detail::g_s.overruns};
+constexpr uint8_t kDrops = sizeof kDropCounters / sizeof kDropCounters[0];
+constexpr uint8_t kFirstDrop = v_n + 1;  // drop= follows n=
+constexpr uint8_t kStatusPieces = kFirstDrop + kDrops + 1;  // ... and reset= ends the line
+static_assert(v_reset == kFirstDrop, "reset= is the piece after the counters");
 const char kStatusLabels[] PROGMEM = " w=\0 y=\0 m=\0 sat=\0 n=\0 drop=\0,\0,\0,\0,\0 reset=";
 void status_piece(Shell& sh, uint8_t piece) {
     if (piece == 0) {
@@ -184,7 +188,15 @@ void status_piece(Shell& sh, uint8_t piece) {
         put_param(ParamId::mode);
     }
     line_P(word_at(kStatusLabels, piece));
-    put_value(sh, sh.status, piece);  // (job_step ends the line)
+    const uint8_t k = uint8_t(piece - kFirstDrop);
+    if (k < kDrops) {
+        const volatile uint16_t* const c = reinterpret_cast<const volatile uint16_t*>(pgm_read_word(&kDropCounters[k]));
+        cli();
+        const uint16_t v = *c;
+        sei();
+        return line_u16(v);
+    }
+    put_value(sh.status, piece < kFirstDrop ? piece : uint8_t(piece - kDrops));  // (job_step ends the line)
 }
 
 // "ev SEQ SAMPLE KIND ARG", numbers only (psctl events prints the names)

@@ -10,12 +10,20 @@ constexpr uint8_t kRxSize = 32;
 constexpr uint8_t kTxSize = 128;  // powers of two
 volatile uint8_t g_rx[kRxSize];
 volatile uint8_t g_rx_head, g_rx_tail;
-volatile uint16_t g_rx_dropped;
 struct Tx {
     volatile uint8_t tail, head;
-    uint16_t dropped;  // main loop only: no interrupt queues bytes
     volatile uint8_t buf[kTxSize];
 } g_tx;
+}  // namespace
+
+namespace uart_detail {
+volatile uint16_t g_rx_dropped;
+uint16_t g_tx_dropped;  // main loop only: no interrupt queues bytes
+}  // namespace uart_detail
+using uart_detail::g_rx_dropped;
+using uart_detail::g_tx_dropped;
+
+namespace {
 
 uint8_t tx_next(uint8_t i) { return uint8_t((i + 1) & (kTxSize - 1)); }
 void tx_start() { UCSR0B = kUartUcsr0b | (1 << UDRIE0); }
@@ -153,15 +161,15 @@ __attribute__((noinline)) void uart_put(char c) {
         "sts %[ucsrb], r25\n\t"
         "rjmp 2f\n"
         "1:\n\t"
-        "ldd r24, Z+%[dropped]\n\t"
-        "ldd r25, Z+%[dropped]+1\n\t"
+        "lds r24, %[dropped]\n\t"
+        "lds r25, %[dropped]+1\n\t"
         "adiw r24, 1\n\t"
-        "std Z+%[dropped]+1, r25\n\t"
-        "std Z+%[dropped], r24\n"
+        "sts %[dropped]+1, r25\n\t"
+        "sts %[dropped], r24\n"
         "2:"
         : [c] "+r"(r24)
         : [tx] "i"(&g_tx), [buf] "i"(g_tx.buf), [head] "n"(offsetof(Tx, head)),
-          [dropped] "n"(offsetof(Tx, dropped)), [mask] "n"(kTxSize - 1),
+          [dropped] "i"(&g_tx_dropped), [mask] "n"(kTxSize - 1),
           [ucsrb] "n"(_SFR_MEM_ADDR(UCSR0B)), [on] "n"(kUartUcsr0b | (1 << UDRIE0))
         : "r25", "r26", "r27", "r30", "r31", "memory");
 }
@@ -176,7 +184,7 @@ bool uart_write(const char* s) {
         g_tx.buf[h] = uint8_t(*s);
         h = tx_next(h);
         if (h == tail) {
-            ++g_tx.dropped;
+            ++g_tx_dropped;
             return false;
         }
     }
@@ -185,11 +193,4 @@ bool uart_write(const char* s) {
     return true;
 }
 
-uint16_t uart_rx_dropped() {  // main loop: interrupts on
-    cli();
-    const uint16_t v = g_rx_dropped;
-    sei();
-    return v;
-}
 
-uint16_t uart_tx_dropped() { return g_tx.dropped; }

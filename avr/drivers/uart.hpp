@@ -14,5 +14,11 @@ bool uart_get(char& c);             // false: nothing received
 void uart_put(char c);              // dropped (and counted) if the TX buffer is full
 uint8_t uart_tx_free();             // bytes that fit in the TX buffer now
 bool uart_write(const char* s);     // all or nothing: false (and nothing queued) if it does not fit
-uint16_t uart_rx_dropped();
-uint16_t uart_tx_dropped();
+
+// The two loss counters `status` reports (drop=), read there by address (shell.cpp's kDropCounters: one
+// read for all its counters, not a case each): bytes the receive interrupt could not store, and bytes
+// the TX buffer refused. The first is written by the interrupt: read it with interrupts off.
+namespace uart_detail {
+extern volatile uint16_t g_rx_dropped;
+extern uint16_t g_tx_dropped;
+}  // namespace uart_detail

@@ -32,7 +32,7 @@ if(NOT _sum EQUAL _total)
   message(FATAL_ERROR "FAIL: the rows sum to ${_sum}, the total line says ${_total}")
 endif()
 foreach(_m app/shell app/store app/control app/event_log drivers/uart drivers/adc drivers/pwm drivers/tick
-           lib/pscontrol/controller lib/pscontrol/coefficients libgcc "vectors \\(C runtime\\)"
+           lib/pscontrol/controller lib/pscontrol/coefficients libgcc "vectors, start-up"
            "image descriptor")
   if(NOT _t MATCHES "\n  ${_m} +[1-9][0-9]*\n")
     message(FATAL_ERROR "FAIL: no bytes for ${_m}:\n${_t}")

@@ -329,9 +329,10 @@ TEST(Bootloader, PowerCutAtTheFirstPageOfASecondUploadNeverStartsAPartialApplica
 
 namespace {
 
-// BOOT_DESCRIPTOR_ADDR = avr-libc's _VECTORS_SIZE: 26 vectors of 2 bytes (ATmega88, the product), of 4
-// (ATmega168). ImagesCarryAStampedDescriptor checks the ATmega88 number against the built image.
-constexpr uint32_t kDescriptor88 = 26 * 2;
+// BOOT_DESCRIPTOR_ADDR: after the application's own table of 22 vectors (0..ADC, app_startup.S), of 2
+// bytes (ATmega88, the product), of 4 (ATmega168). ImagesCarryAStampedDescriptor checks the ATmega88
+// number against the built image.
+constexpr uint32_t kDescriptor88 = 22 * 2;
 
 uint16_t crc16(uint16_t crc, const uint8_t* p, size_t n) {  // CRC-16/CCITT-FALSE, written out again here
     for (size_t i = 0; i < n; ++i)
@@ -484,7 +485,7 @@ TEST(Bootloader, AForeignApplicationWithoutADescriptorStillRuns) {
 }
 
 TEST(Bootloader, ATMEGA88ChecksItsDescriptorAndRunsAForeignProgram) {
-    // The descriptor's place and psboot's check follow the device (here 0x34, 64-byte pages). A made-up
+    // The descriptor's place and psboot's check follow the device (here 0x2C, 64-byte pages). A made-up
     // image with a descriptor: truncated and holed refused, whole accepted. Then the harness probe, a
     // program without one, uploads and runs.
     constexpr uint16_t page = 64;

@@ -186,7 +186,7 @@ TEST_P(PsbootOn, UploadsVerifiesAndStartsTheApplicationOfTheDevice) {
 
 TEST_P(PsbootOn, RefusesATruncatedImageOfTheDevice) {
     auto image = stk::read_hex(fw(std::string("pscontrol-") + GetParam().mcu + ".hex"));
-    image.resize(400 * 16);  // `head -400`: the descriptor at 0x68 says it is longer
+    image.resize(400 * 16);  // `head -400`: the descriptor at 0x58 says it is longer
     ASSERT_TRUE(client.begin());
     ASSERT_TRUE(client.write_flash(image, kPage));
     EXPECT_FALSE(client.end());
