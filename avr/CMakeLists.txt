@@ -117,6 +117,12 @@ if(AVR_MCU STREQUAL "atmega88")
   target_link_libraries(limit_canary PRIVATE psapp)
   target_link_options(limit_canary PRIVATE -Wl,--undefined=psc_limit_canary_padding)
   psc_app_limits(limit_canary)
+
+  # The application plus a handler for a vector its table has no slot for: must fail to link (test
+  # unused_vector_handler_is_refused). Not part of `all`.
+  add_executable(vector_canary EXCLUDE_FROM_ALL ${PSCONTROL_SOURCES} tests/vector_canary.cpp)
+  target_link_libraries(vector_canary PRIVATE psapp)
+  psc_app_limits(vector_canary)
 endif()
 
 # The application: build/fw/pscontrol-<mcu>.elf/.hex (the linker refuses one above PSC_APP_LIMIT). The

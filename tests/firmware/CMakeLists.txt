@@ -23,6 +23,11 @@ add_test(NAME application_limit_is_enforced
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}/avr-build -DMAP=${FW_OUTPUT_DIR}/pscontrol.map
           -P ${CMAKE_CURRENT_SOURCE_DIR}/application_limit_check.cmake)
 set_tests_properties(application_limit_is_enforced PROPERTIES TIMEOUT 300 RESOURCE_LOCK avr-build)
+# A handler for an interrupt beyond the application's vector table (app_startup.S) is refused at link time.
+add_test(NAME unused_vector_handler_is_refused
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}/avr-build
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/vector_canary_check.cmake)
+set_tests_properties(unused_vector_handler_is_refused PROPERTIES TIMEOUT 300 RESOURCE_LOCK avr-build)
 # The bytes-per-module report (cmake/module-sizes.cmake) on the product image: rows add up to avr-size.
 add_test(NAME module_sizes_report_adds_up
   COMMAND ${CMAKE_COMMAND} -DELF=${FW_OUTPUT_DIR}/pscontrol-atmega88.elf -DSIZE=${AVR_SIZE_TEST}
