@@ -18,6 +18,7 @@ add_library(pssim STATIC
   src/eeprom.cpp
   src/fuse_reads.cpp
   src/fuses.cpp
+  src/golden_trace.cpp
   src/ihex.cpp
   src/lcd.cpp
   src/lcd_png.cpp

@@ -1,6 +1,7 @@
 // pssim: run the pscontrol firmware in simavr with the RC plant (or another model) on the PWM pin.
 // See docs/simulation.md. Exit status: 0 done, 1 the AVR crashed or --strict stopped the run, 2 bad input
-// (nothing run, no file touched), 3 the run completed but the firmware refused a scenario line.
+// (nothing run, no file touched), 3 the run completed but the firmware refused a scenario line, 4 --golden-check
+// found a difference.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -18,6 +19,7 @@
 #include "key_input.hpp"
 #include "lcd_outputs.hpp"
 #include "pssim/board.hpp"
+#include "pssim/golden_trace.hpp"
 #include "pssim/plant_spec.hpp"
 #include "pssim/runner.hpp"
 #include "pssim/scenario.hpp"
@@ -116,7 +118,66 @@ struct Options {
     bool strict = false, bench = false, verbose = false;
     pssim_cli::LcdOptions lcd;
     std::string lcd_png_at;  // as given, checked by check_lcd_options
+    std::string golden, golden_check;  // --golden FILE records, --golden-check FILE replays (docs/testing-golden.md)
 };
+
+// The build tree (bin/..): golden headers name images relative to it.
+std::string build_dir() { return exe_dir() + "/.."; }
+std::string dir_of(const std::string& path) {
+    const auto slash = path.find_last_of('/');
+    return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+// What a golden trace's header records: everything that decides the run.
+pssim::GoldenHeader golden_header(const Options& o, const std::string& golden_file) {
+    pssim::GoldenHeader h;
+    h.add("driver", "pssim");
+    h.add("firmware", pssim::path_relative_to(o.firmware, build_dir()));
+    h.add("bootloader", pssim::path_relative_to(o.bootloader, build_dir()));
+    h.add("mcu", pssim::resolve_mcu(o.mcu, o.firmware, o.bootloader));
+    h.add("scenario", pssim::is_preset(o.scenario) ? o.scenario : pssim::path_relative_to(o.scenario, dir_of(golden_file), true));
+    h.add("plant", o.plant);
+    for (const auto& s : o.sets) h.add("set", s);
+    char d[32];
+    std::snprintf(d, sizeof d, "%g", o.duration);
+    h.add("duration", d);
+    if (o.adc_noise > 0) h.add("adc-noise", std::to_string(o.adc_noise) + " seed " + std::to_string(o.seed));
+    if (!o.fuses.empty()) h.add("fuses", o.fuses);
+    return h;
+}
+
+// --golden-check FILE: the options from its header; options also given on the command line must say
+// the same (compared as the header would record them), or InputError names the first that differs.
+std::vector<std::string> apply_golden_header(Options& o, const std::string& file, const CLI::App& app) {
+    pssim::GoldenFile g = pssim::read_golden(file);
+    const pssim::GoldenHeader& h = g.header;
+    if (h.get("driver", "pssim") != "pssim")
+        throw InputError(file + ": recorded by " + h.get("driver") + ", not pssim: replay it with " + h.get("driver") +
+                         " --golden-check " + file);
+    const pssim::GoldenHeader given = golden_header(o, file);
+    for (const char* key : {"firmware", "bootloader", "mcu", "scenario", "plant", "set", "duration"}) {
+        const std::string opt = std::string("--") + key;
+        if (app.count(opt) && given.all(key) != h.all(key))
+            throw InputError(opt + " differs from what " + file + " was recorded with ('" +
+                             (h.all(key).empty() ? std::string() : h.all(key).front()) + "'); drop it");
+    }
+    o.firmware = pssim::path_from(h.get("firmware"), build_dir());
+    o.bootloader = pssim::path_from(h.get("bootloader"), build_dir());
+    o.mcu = h.get("mcu");
+    const std::string sc = h.get("scenario", "fig12");
+    o.scenario = pssim::is_preset(sc) ? sc : pssim::path_from(sc, dir_of(file));
+    o.plant = h.get("plant", "rc");
+    o.sets = h.all("set");
+    o.duration = std::strtod(h.get("duration", "0").c_str(), nullptr);
+    const std::string noise = h.get("adc-noise");
+    if (!noise.empty()) {
+        o.adc_noise = std::strtod(noise.c_str(), nullptr);
+        const auto seed = noise.find("seed ");
+        if (seed != std::string::npos) o.seed = uint32_t(std::strtoul(noise.c_str() + seed + 5, nullptr, 10));
+    }
+    o.fuses = h.get("fuses");
+    return g.events;
+}
 
 // The same image and the same UART input, but no plant, no ADC feed, no PWM capture, no trace: what
 // the harness costs on top of libsimavr.
@@ -138,7 +199,10 @@ double run_bare(const Options& o, const pssim::Scenario& sc, uint64_t cycles) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-int run(const Options& o) {
+int run(const Options& o, const std::vector<std::string>& recorded) {
+    const bool golden = !o.golden.empty() || !o.golden_check.empty();
+    if (golden && (!o.pty.empty() || !o.eeprom.empty() || o.bench))
+        throw InputError("--golden and --golden-check runs are self-contained: no --pty, --eeprom or --bench");
     pssim::BoardOptions bo{o.firmware, o.bootloader, o.eeprom, o.strict, o.mcu};
     if (!o.fuses.empty()) bo.fuses = pssim::parse_fuses(o.fuses);
     if (!pssim::is_preset(o.scenario)) require_file("--scenario", o.scenario, "scenario");
@@ -162,6 +226,11 @@ int run(const Options& o) {
     board.use_plant(std::move(plant));
     board.set_adc_noise(o.adc_noise, o.seed);
     pssim_cli::LcdOutputs lcd(board, o.lcd);
+    std::unique_ptr<pssim::GoldenRecorder> rec;
+    if (golden) {
+        rec = std::make_unique<pssim::GoldenRecorder>(board, std::vector<std::string>{o.firmware, o.bootloader});
+        if (!o.golden_check.empty()) rec->expect(recorded);
+    }
     if (o.verbose)
         board.uart().on_line([](double t, const std::string& line) {
             // bytes outside printable ASCII (a bootloader's binary replies, NUL) as \xNN
@@ -202,6 +271,13 @@ int run(const Options& o) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     board.save_eeprom();
     lcd.finish();
+    if (rec) {
+        rec->finish();
+        if (!o.golden.empty()) {
+            pssim::write_golden(o.golden, golden_header(o, o.golden), rec->events());
+            std::fprintf(stderr, "pssim: golden trace %s: %zu events\n", o.golden.c_str(), rec->events().size());
+        }
+    }
 
     if (!o.csv.empty()) pssim::write_csv(o.csv, board.trace(o.dt), board.plant().volts_per_celsius());
     if (!o.vcd.empty()) board.write_vcd(o.vcd, o.dt);
@@ -257,6 +333,15 @@ int run(const Options& o) {
     }
     for (const auto& f : r.refused)
         std::fprintf(stderr, "pssim: %s: the firmware refused '%s': %s\n", f.where.c_str(), f.command.c_str(), f.reply.c_str());
+    if (rec && !o.golden_check.empty()) {  // the trace decides: refusals and stops are in it
+        if (const auto m = rec->mismatch()) {
+            std::fprintf(stderr, "pssim: golden-check %s", pssim::describe(*m, o.golden_check, board.sim().frequency()).c_str());
+            return 4;
+        }
+        std::fprintf(stderr, "pssim: golden-check %s: %zu events identical\n", o.golden_check.c_str(), recorded.size());
+        return 0;
+    }
+    if (rec) return 0;  // recorded: a refusal or a stop is part of what was recorded
     if (!r.strict_failure.empty()) {
         std::fprintf(stderr, "pssim: --strict: %s\n", r.strict_failure.c_str());
         return 1;
@@ -307,6 +392,10 @@ int main(int argc, char** argv) {
     app.add_option("--lcd-trace", o.lcd.trace, "write the same time-stamped LCD lines into FILE");
     app.add_option("--lcd-png", o.lcd.png, "PNG of the LCD's final screen (or the one at --lcd-png-at)");
     app.add_option("--lcd-png-at", o.lcd_png_at, "simulated time T [s] of the --lcd-png picture");
+    app.add_option("--golden", o.golden, "write a golden trace of the run into FILE (docs/testing-golden.md)");
+    app.add_option("--golden-check", o.golden_check,
+                   "replay the run FILE's header describes; exit 4 at the first event that differs")
+        ->excludes("--golden");
     app.footer("Keys with --pty: typed on the terminal running pssim, 1 2 3 4 press the buttons S1 S2 S3 S4\n"
                "(MENU, MINUS, PLUS, OK) for 0.15 s each. Scenario lines press them too: '2.0 press S2 0.15',\n"
                "'2.0 hold S3 1.2' (docs/simulation.md).\n"
@@ -326,9 +415,14 @@ int main(int argc, char** argv) {
     if (!bootloader_opt.empty()) o.bootloader = bootloader_opt == "none" ? "" : bootloader_opt;
     if (!o.lcd_png_at.empty()) o.lcd.png_at = std::strtod(o.lcd_png_at.c_str(), nullptr);  // checked in run()
     try {
+        std::vector<std::string> recorded;
+        if (!o.golden_check.empty()) {
+            require_file("--golden-check", o.golden_check, "golden trace");
+            recorded = apply_golden_header(o, o.golden_check, app);
+        }
         if (!o.firmware.empty()) require_file("--firmware", o.firmware, "image");
         if (!o.bootloader.empty()) require_file("--bootloader", o.bootloader, "image");
-        return run(o);
+        return run(o, recorded);
     } catch (const pssim::InputError& e) {
         std::fprintf(stderr, "pssim: %s\n", e.what());
         return 2;
