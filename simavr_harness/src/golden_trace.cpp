@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
@@ -364,6 +365,10 @@ struct GoldenRecorder::Impl {
     void reset_seen() {
         tick();
         if (reset.open) close_reset();
+        // a reset clears OCR1A without a write: the next duty is a change from 0
+        if (ocr.open) close_ocr();
+        ocr.raw = 0;
+        ocr.emitted = 0;
         reset.line = start();
         reset.open = true;
         // MCUSR is set after avr_reset (power_on, external_reset): read it one cycle later
