@@ -218,8 +218,8 @@ struct GoldenRecorder::Impl {
         Line line;
     } reset;
     size_t eeprom_seen = 0;
-    // The last EECR access: Eeprom's hook, which logs the write, runs after ours (simavr calls the
-    // latest registered first), so a write is taken at the next event, with the PC of its instruction.
+    // The last EECR access. Eeprom's own hook logs the write, and it may run after ours, so a write is
+    // taken at the next event; a write logged at this cycle gets this access's PC (its instruction's).
     uint64_t eecr_cycle = UINT64_MAX;
     uint32_t eecr_pc = 0;
 
