@@ -108,6 +108,10 @@ const ParamSet& control_params() { return g_c.params; }
 
 Status control_set(ParamId id, int32_t raw) {
     Control& c = state();
+    // r12, r13 marked used: the saved registers are then one run up to r29, which -mcall-prologues
+    // saves and restores through libgcc's __prologue_saves__ (14 B), not 10 PUSHes and 10 POPs (40 B).
+    // (Where LTO inlines it into main, as without the panel, nothing is saved: no effect.)
+    asm volatile("" ::: "r12", "r13");
     const int32_t old = c.params.get(id);
     c.params.set(id, raw);
     if (is_law(id)) {
