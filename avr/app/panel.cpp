@@ -60,7 +60,8 @@ Panel& panel() {
     return *p;
 }
 
-bool automatic() { return uint8_t(control_params().get(ParamId::mode)) != 0; }  // 0..1: the low byte
+// the mode in force: 1 automatic, 0 manual (the set's byte as it is: range-checked 0..1, no compare)
+uint8_t automatic() { return uint8_t(control_params().get(ParamId::mode)); }
 
 // "err N" (or "saved": 0) on line 2 in place of the value, for a while
 void show_note(Panel& p, uint8_t err) {
@@ -90,7 +91,7 @@ __attribute__((noinline)) void act(Panel& p, uint8_t b) {  // (measured: 6 B sma
     int32_t v;
     if (s == kDashboard && (b & kOk)) {  // manual/auto, bumpless as the shell's `mode`
         id = ParamId::mode;
-        v = uint8_t(uint8_t(control_params().get(ParamId::mode)) ^ 1);  // (0..1: the low byte)
+        v = uint8_t(automatic() ^ 1);
     } else {
         // S2/S3 (on the dashboard: m in manual only): the previous/next choice, or one raw unit (0.001),
         // x10 every 8 repeats held, up to 1.000
