@@ -77,7 +77,8 @@ const int16_t kSteps[] PROGMEM = {1, 10, 100, 1000};
 __attribute__((noinline)) void act(Panel& p, uint8_t b) {  // (measured: 6 B smaller than inlined)
     const uint8_t s = p.shown;
     if (b & kMenu) {
-        const uint8_t next = uint8_t(s + 1 == kScreens ? kDashboard : s + 1);
+        uint8_t next = uint8_t(s + 1);
+        if (next == kScreens) next = kDashboard;
         p.shown = next;
         p.id = ParamId(pgm_read_byte(&kScreenParam[next]));
         p.note_left = 0;
