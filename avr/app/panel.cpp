@@ -121,7 +121,9 @@ void print_field(Panel& p, uint8_t h) {
     const uint8_t s = p.shown;
     char* const start = p.lcd + pgm_read_byte(&kFieldAt[h]);
     char* q = start;
-    for (uint8_t n = s == kDashboard ? 8 : 16; n; --n) *q++ = ' ';
+    uint8_t n = s == kDashboard ? 8 : 16;
+    do *q++ = ' ';
+    while (--n);
     g_text_to = start;
     if (h == 2 && p.note_left) {
         if (p.note) line_err(p.note);
