@@ -145,7 +145,7 @@ void print_field(Panel& p, uint8_t h) {
     } else {
         put_param_value(p.id);
     }
-    g_text_to = nullptr;
+    line_to_uart();
     p.sent = 0;
 }
 

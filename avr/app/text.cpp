@@ -9,13 +9,18 @@
 #if PSC_PANEL
 char* g_text_to;
 
-void line_c(char c) {
-    if (char* to = g_text_to) {
-        *to = c;
-        g_text_to = to + 1;
-    } else {
-        uart_put(c);
-    }
+// In assembler: the UART's function reached by a jump (the compiler's RCALL + RET: 2 B more); only the
+// pointer's high byte tested (line_to_uart() clears only that one)
+__attribute__((naked, noinline, noclone)) void line_c(char) {
+    asm("lds r30, %0\n\t"
+        "lds r31, %0+1\n\t"
+        "tst r31\n\t"
+        "breq 1f\n\t"
+        "st Z+, r24\n\t"
+        "sts %0, r30\n\t"
+        "sts %0+1, r31\n\t"
+        "ret\n"
+        "1: rjmp %x1" ::"i"(&g_text_to), "i"(uart_put));
 }
 #else
 void line_c(char c) { uart_put(c); }

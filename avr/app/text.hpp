@@ -6,6 +6,9 @@
 #include <stdint.h>
 
 extern char* g_text_to;  // nullptr: the UART; else the next character's place (the caller keeps it in bounds)
+// Back to the UART: only the high byte cleared, which line_c() tests (a buffer in SRAM, at 0x100 or
+// above, never has 0 there): one STS, not two
+inline void line_to_uart() { reinterpret_cast<uint8_t*>(&g_text_to)[1] = 0; }
 
 // A string in flash; returns the address after its NUL, the next of "\0"-separated strings.
 const char* line_P(const char* flash_s);
