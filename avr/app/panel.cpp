@@ -121,7 +121,10 @@ void print_field(Panel& p, uint8_t h) {
     const uint8_t s = p.shown;
     char* const start = p.lcd + pgm_read_byte(&kFieldAt[h]);
     char* q = start;
-    uint8_t n = s == kDashboard ? 8 : 16;
+    uint8_t halves = 1;  // the field's width in half lines: the dashboard's 1, the others' 2
+    if (s != kDashboard) halves = 2;
+    p.field = uint8_t(h + halves);  // the next one
+    uint8_t n = uint8_t(halves << 3);
     do *q++ = ' ';
     while (--n);
     g_text_to = start;
@@ -200,7 +203,6 @@ __attribute__((noinline)) void panel_service() {  // one symbol: bench_firmware 
     // control step runs in it): the panel never delays a control update.
     const uint8_t f = p.field;
     if (f < 4 && phase) {
-        p.field = uint8_t(f + (p.shown == kDashboard ? 1 : 2));
         print_field(p, f);
     }
 }
