@@ -281,6 +281,22 @@ void log_command(Shell& sh, const char* a, const char* b) {
     line_end();
 }
 
+// A save of the set in force started for the shell (source 0) or the panel. With the panel out of line:
+// store_save_begin is then called from here alone and inlined (8 B smaller than two calls of it);
+// without, inlined into `save` (26 B smaller than out of line).
+#if PSC_PANEL
+__attribute__((noinline))
+#endif
+bool save_begin(uint8_t source) {
+    if (!store_save_begin(control_params())) return false;
+#if PSC_PANEL
+    g_shell.save_source = source;
+#else
+    (void)source;
+#endif
+    return true;
+}
+
 // load or defaults: the whole set replaced, as one event
 void replace(bool load) {
     ParamSet p;
@@ -338,7 +354,7 @@ void run(Shell& sh, char* s) {
         case c_status: return start_job(sh, j_status);  // in pieces, from the next pass on
         case c_save:
             // "ok saved ..." follows when the record is written and verified (shell_service)
-            if (!store_save_begin(control_params())) err(Err::busy);
+            if (!save_begin(0)) err(Err::busy);
             return;
         case c_load:
         case c_defaults: return replace(cmd == c_load);
@@ -404,11 +420,7 @@ void put_param_value(ParamId id) {
 const Sample& shell_sample() { return g_shell.last; }
 
 #if PSC_PANEL
-bool shell_save_for_panel() {
-    if (!store_save_begin(control_params())) return false;
-    g_shell.save_source = kEventFromPanel;
-    return true;
-}
+bool shell_save_for_panel() { return save_begin(kEventFromPanel); }
 #endif
 
 void shell_init() {
