@@ -13,7 +13,8 @@ static_assert(board::kLcdDataPortCShift == 0 && kData == 0x0F, "D4..D7 are PC0..
 }  // namespace
 
 void lcd_init() {
-    DDRD |= kRs | kE;
+    DDRD |= kRs;  // two SBIs (4 B), not IN, ORI, OUT (6 B)
+    DDRD |= kE;
     PORTC = kData;  // inputs (DDRC is 0 after reset) with pull-ups
 }
 
