@@ -1,5 +1,12 @@
 # The AVR side, configured by the top-level build as an ExternalProject with cmake/avr-gcc.cmake.
 cmake_minimum_required(VERSION 3.16)
+# A tree configured before round 6 (docs/firmware.md) has the ATmega88's old PSC_PANEL default (OFF) in its
+# cache: dropped once, so that the new default (ON, below) applies there too. (Before project(): its cache
+# entry says the tree was configured before.)
+if(DEFINED CACHE{pscontrol_avr_BINARY_DIR} AND NOT DEFINED CACHE{PSC_PANEL_DEFAULT_ON})
+  unset(PSC_PANEL CACHE)
+endif()
+set(PSC_PANEL_DEFAULT_ON ON CACHE INTERNAL "PSC_PANEL's default is ON for every device")
 project(pscontrol_avr CXX C ASM)
 
 get_filename_component(PSC_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
@@ -29,20 +36,17 @@ set(PSCONTROL_SOURCES
   app/control.cpp app/ee_writer.cpp app/event_log.cpp app/main.cpp app/sampler.cpp app/shell.cpp
   app/store.cpp app/text.cpp
   drivers/adc.cpp drivers/bootloader.cpp drivers/pwm.cpp drivers/reset_cause.cpp drivers/tick.cpp drivers/uart.cpp)
-# The operator panel (issue 14, docs/panel.md): the LCD and the buttons. In the larger parts' images; not
-# yet in the ATmega88's, which it does not fit (the size probe below always includes it: its bytes are
-# known: build/fw/pscontrol-sizeprobe.modules.txt).
-if(AVR_MCU STREQUAL "atmega88")
-  set(_panel_default OFF)
-else()
-  set(_panel_default ON)
-endif()
-option(PSC_PANEL "Build the operator panel (LCD, buttons) into the application" ${_panel_default})
+# The operator panel (issue 14, docs/panel.md): the LCD and the buttons, in every device's image (the
+# ATmega88's too since round 6: docs/firmware.md). -DPSC_PANEL=OFF builds the application without it
+# (the size probe below always includes it: build/fw/pscontrol-sizeprobe.modules.txt).
+option(PSC_PANEL "Build the operator panel (LCD, buttons) into the application" ON)
 set(PANEL_SOURCES app/panel.cpp drivers/buttons.cpp drivers/lcd.cpp)
+set(PSCONTROL_CORE_SOURCES ${PSCONTROL_SOURCES})  # without the panel (the test twin below)
 set(PSCONTROL_PANEL_SOURCES ${PSCONTROL_SOURCES} ${PANEL_SOURCES})
+set(PSC_PANEL_DEFINITION "")
 if(PSC_PANEL)
   set(PSCONTROL_SOURCES ${PSCONTROL_PANEL_SOURCES})
-  add_compile_definitions(PSC_PANEL=1)
+  set(PSC_PANEL_DEFINITION PSC_PANEL=1)
 endif()
 
 # The application knows where the bootloader is (boot_layout.hpp), and the linker refuses an image that
@@ -114,6 +118,7 @@ if(AVR_MCU STREQUAL "atmega88")
   # Checks that the linker enforces the application limit: the application plus 1 KB of flash data
   # must not link (test application_limit_is_enforced). Not part of `all`.
   add_executable(limit_canary EXCLUDE_FROM_ALL ${PSCONTROL_SOURCES} tests/limit_canary.cpp)
+  target_compile_definitions(limit_canary PRIVATE ${PSC_PANEL_DEFINITION})
   target_link_libraries(limit_canary PRIVATE psapp)
   target_link_options(limit_canary PRIVATE -Wl,--undefined=psc_limit_canary_padding)
   psc_app_limits(limit_canary)
@@ -122,8 +127,11 @@ endif()
 # The application: build/fw/pscontrol-<mcu>.elf/.hex (the linker refuses one above PSC_APP_LIMIT). The
 # product's (the ATmega88: PSC_PLAIN_NAMES) also as pscontrol.elf/.hex, with its bytes per module printed
 # (build/fw/pscontrol-atmega88.modules.txt, docs/firmware.md), and its twin with test hooks (test-hang:
-# stops feeding the watchdog) as pscontrol_test.elf/.hex.
+# stops feeding the watchdog) as pscontrol_test.elf/.hex, without the panel: the ATmega88's 7104 B do
+# not hold both (the panel leaves 8 B, the hook takes 32; its tests, the watchdog's and the bootloader's
+# upgrades, do not need the panel).
 add_executable(pscontrol_fw ${PSCONTROL_SOURCES})
+target_compile_definitions(pscontrol_fw PRIVATE ${PSC_PANEL_DEFINITION})
 set_target_properties(pscontrol_fw PROPERTIES OUTPUT_NAME pscontrol-${AVR_MCU})
 if(PSC_PLAIN_NAMES)
   set_target_properties(pscontrol_fw PROPERTIES PSC_PLAIN_NAME pscontrol)
@@ -136,7 +144,7 @@ if(PSC_PLAIN_NAMES)
     COMMAND ${CMAKE_COMMAND} -DELF=${FW_OUTPUT_DIR}/pscontrol-${AVR_MCU}.elf -DNM=${AVR_NM} -DROOT=${PSC_ROOT}
             -DLIMIT=${PSC_APP_LIMIT} -P ${PSC_ROOT}/cmake/module-sizes.cmake
     VERBATIM)
-  add_executable(pscontrol_fw_test ${PSCONTROL_SOURCES})
+  add_executable(pscontrol_fw_test ${PSCONTROL_CORE_SOURCES})
   set_target_properties(pscontrol_fw_test PROPERTIES OUTPUT_NAME pscontrol_test)
   target_compile_definitions(pscontrol_fw_test PRIVATE PSC_TEST_HOOKS=1)
   target_link_libraries(pscontrol_fw_test PRIVATE psapp)

@@ -5,14 +5,14 @@ target_link_libraries(firmware_tests PRIVATE pssim psapp GTest::gtest_main)  # p
 target_include_directories(firmware_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ../support)
 target_compile_definitions(firmware_tests PRIVATE FW_IMAGE="${FW_OUTPUT_DIR}/pscontrol.elf"
   FW_TEST_IMAGE="${FW_OUTPUT_DIR}/pscontrol_test.elf" FW_BOOT_IMAGE="${FW_OUTPUT_DIR}/psboot.hex"
-  FW_MCU="atmega88" FW_DIR="${FW_OUTPUT_DIR}" FW_PANEL_MCU="atmega328p")  # the image with the panel (test_panel.cpp)
+  FW_MCU="atmega88" FW_DIR="${FW_OUTPUT_DIR}" FW_PANEL_MCU="atmega88")  # the panel's image (test_panel.cpp): the product
 add_dependencies(firmware_tests avr_app_images avr_images)  # avr_images: psboot.hex
 gtest_discover_tests(firmware_tests DISCOVERY_TIMEOUT 30)
 
 add_executable(bench_firmware bench_firmware.cpp)
 target_link_libraries(bench_firmware PRIVATE pssim)
 target_compile_definitions(bench_firmware PRIVATE FW_IMAGE="${FW_OUTPUT_DIR}/pscontrol.elf" FW_MCU="atmega88"
-  FW_DIR="${FW_OUTPUT_DIR}" FW_PANEL_MCU="atmega328p")
+  FW_DIR="${FW_OUTPUT_DIR}" FW_PANEL_MCU="atmega88")
 add_dependencies(bench_firmware avr_app_images)
 
 # The linker enforces the ATmega88's application limit: the map's text region is 7104 B = 8192 - 1024

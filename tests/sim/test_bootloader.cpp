@@ -419,7 +419,8 @@ TEST(Bootloader, ATruncatedImageOverAnOlderApplicationStaysInTheBootloader) {
 }
 
 TEST(Bootloader, APaddedImageStaysInTheBootloader) {
-    const auto image = stk::read_hex(APP_HEX);
+    // the test twin (no panel): the product image leaves only 8 B below the record's page
+    const auto image = stk::read_hex(APP_TEST_HEX);
     // the first padding stays inside the image's last page (whatever the image's length; a page-aligned
     // image gets 40 bytes in a fresh page), the second runs over into the next page(s), up to the end of
     // the application area (the validity record's page below the boot section)
@@ -474,7 +475,7 @@ TEST(Bootloader, AnImageWithAPageMissingOverAnotherApplicationStaysInTheBootload
 TEST(Bootloader, AForeignApplicationWithoutADescriptorStillRuns) {
     // a student's own program: no magic at the descriptor address, today's rule (CRC of what was written)
     ProductBoard b("");
-    auto foreign = stk::read_hex(APP_HEX);
+    auto foreign = stk::read_hex(APP_TEST_HEX);  // (the product image has no room for the 40 B below)
     std::fill(foreign.begin() + kDescriptor88, foreign.begin() + kDescriptor88 + BOOT_DESCRIPTOR_BYTES, 0xFF);
     foreign.resize(foreign.size() + 40, 0x00);  // and a length no descriptor would accept
     EXPECT_TRUE(upload_leave(b, foreign));

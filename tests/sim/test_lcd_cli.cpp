@@ -153,11 +153,11 @@ TEST(LcdCli, KeysOnATerminalNeedNoEnterAndItsModeIsRestored) {
 
 // docs/panel.md shows what `pssim --lcd` prints for the panel's walk (simavr_harness/scenarios/panel-tour.txt)
 // on the image with the panel: every "t=..." line it quotes must be one pssim prints, so the page cannot
-// drift from the firmware. (The ATmega328P's image: the panel does not fit the ATmega88 yet.)
+// drift from the firmware. (The ATmega88 product image, as the page's commands.)
 TEST(LcdCli, PanelDocsQuoteWhatTheTourPrints) {
     const std::string src = PSC_SOURCE_DIR;
     const auto r = testsupport::run_command(std::string(PSSIM_BIN) + " --firmware " + FW_DIR +
-                                            "/pscontrol-atmega328p.elf --scenario " + src +
+                                            "/pscontrol.elf --scenario " + src +
                                             "/simavr_harness/scenarios/panel-tour.txt --lcd");
     ASSERT_EQ(r.status, 0) << r.out;
     std::vector<std::string> quoted;
