@@ -1,8 +1,7 @@
 // The operator panel (docs/firmware.md, "The operator panel") on the simulated board's LCD and buttons:
 // the dashboard against the data lines, the mode switch, parameter editing, refusals, saving, the shell
 // and the panel editing the same state, a held button's acceleration, and a held button while the loop
-// runs. The image with the panel: the ATmega328P's (the ATmega88's has no room for it yet:
-// docs/firmware.md).
+// runs. On the image FW_PANEL_MCU names (tests/firmware/CMakeLists.txt): the ATmega88 product's.
 #include <gtest/gtest.h>
 
 #include <cmath>
