@@ -121,8 +121,15 @@ void print_field(Panel& p, uint8_t h) {
     const uint8_t s = p.shown;
     char* const start = p.lcd + pgm_read_byte(&kFieldAt[h]);
     char* q = start;
-    uint8_t halves = 1;  // the field's width in half lines: the dashboard's 1, the others' 2
-    if (s != kDashboard) halves = 2;
+    // the field's width in half lines: the dashboard's 1, the others' 2 (LDI, CPSE, LDI: the compiler's
+    // branches take 4 B more)
+    static_assert(kDashboard == 0, "the dashboard is screen 0");
+    uint8_t halves;
+    asm("ldi %0, 1\n\t"
+        "cpse %1, __zero_reg__\n\t"
+        "ldi %0, 2"
+        : "=&d"(halves)
+        : "r"(s));
     p.field = uint8_t(h + halves);  // the next one
     uint8_t n = uint8_t(halves << 3);
     do *q++ = ' ';
