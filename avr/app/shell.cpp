@@ -462,11 +462,15 @@ void shell_service() {
 #else
             constexpr uint8_t panel = 0;
 #endif
-            if (written) event(EventKind::saved, uint8_t(slot | panel));
+            uint8_t e = uint8_t(Err::save_failed);
+            if (written) {
+                event(EventKind::saved, uint8_t(slot | panel));
+                e = 0;
+            }
 #if PSC_PANEL
-            if (panel) return panel_saved(written ? 0 : uint8_t(Err::save_failed));  // on the LCD, not the UART
+            if (panel) return panel_saved(e);  // on the LCD, not the UART
 #endif
-            if (!written) return err(Err::save_failed);
+            if (e) return err(Err(e));
             slot_reply(PSTR(" saved slot="), slot, seq);
         } else if (flags::test(flags::kLineReady)) {
             if (sh.line_err) err(Err(sh.line_err));
