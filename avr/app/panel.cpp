@@ -201,7 +201,9 @@ __attribute__((noinline)) void panel_service() {  // one symbol: bench_firmware 
         }
         if (!t) {  // every 256 ms
             p.field = 0;
-            if (p.note_left) --p.note_left;
+            // (counted down to 0, where it stays: tested by the sign after the decrement, 2 B less)
+            const uint8_t left = uint8_t(p.note_left - 1);
+            if (int8_t(left) >= 0) p.note_left = left;
         }
     }
     lcd_step(p);
