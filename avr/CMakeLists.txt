@@ -128,7 +128,7 @@ endif()
 # product's (the ATmega88: PSC_PLAIN_NAMES) also as pscontrol.elf/.hex, with its bytes per module printed
 # (build/fw/pscontrol-atmega88.modules.txt, docs/firmware.md), and its twin with test hooks (test-hang:
 # stops feeding the watchdog) as pscontrol_test.elf/.hex, without the panel: the ATmega88's 7104 B do
-# not hold both (the panel leaves 8 B, the hook takes 32; its tests, the watchdog's and the bootloader's
+# not hold both (the panel leaves 16 B, the hook takes 32; its tests, the watchdog's and the bootloader's
 # upgrades, do not need the panel).
 add_executable(pscontrol_fw ${PSCONTROL_SOURCES})
 target_compile_definitions(pscontrol_fw PRIVATE ${PSC_PANEL_DEFINITION})
