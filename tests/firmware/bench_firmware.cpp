@@ -81,8 +81,8 @@ void run(const std::string& image, const std::string& mcu, const char* tv) {
     std::printf("  interrupts take %.2f %% of the CPU\n", 100.0 * isr_total / (dur * 8e6));
 }
 
-// The operator panel's image (the ATmega328P's: the ATmega88's has no room for it yet) against the
-// product's: the sampling jitter with a button held (S2 on the dashboard in automatic: read, debounced,
+// The operator panel's image (FW_PANEL_MCU's: the ATmega88 product's itself since round 6, so its
+// lines repeat the product's) against the product's: the sampling jitter with a button held (S2 on the dashboard in automatic: read, debounced,
 // repeated, no change) and without; the wait from the end of the ADC interrupt to the control step's
 // start (control_service() entered next: the main-loop work in between); and the cycles of each
 // panel_service() call (one pass's panel work: an LCD byte, the buttons, at most one field printed),
