@@ -177,9 +177,13 @@ TEST(PssimHeater, AdcNoiseIsReproducibleAndWithinItsBand) {
     for (const auto& f : {std::string("a"), std::string("q")}) std::ofstream(tmp(f + ".csv")) << (f == "a" ? a : quiet);
     const Csv noisy = read_csv(tmp("a.csv")), clean = read_csv(tmp("q.csv"));
     ASSERT_EQ(noisy.rows(), clean.rows());
-    EXPECT_EQ(noisy.col.at("y_V"), clean.col.at("y_V"));  // the plant itself has no noise
     int differ = 0;
     for (size_t i = 0; i < noisy.rows(); ++i) {
+        // the plant itself has no noise: y as without it, within what the firmware's timing moves (the
+        // operator panel prints other digits, so the main loop's work, the interrupts' latencies and
+        // the output's edges differ by cycles: 1 uV in one sample of this run, 1/5000 LSB; 0 without
+        // the panel)
+        ASSERT_NEAR(noisy.col.at("y_V")[i], clean.col.at("y_V")[i], 1e-5) << noisy.col.at("t_s")[i];
         ASSERT_LE(std::fabs(noisy.col.at("adc")[i] - clean.col.at("adc")[i]), 1.0) << noisy.col.at("t_s")[i];
         differ += noisy.col.at("adc")[i] != clean.col.at("adc")[i];
     }
