@@ -60,7 +60,8 @@ Panel& panel() {
     return *p;
 }
 
-bool automatic() { return uint8_t(control_params().get(ParamId::mode)) != 0; }  // 0..1: the low byte
+// the mode in force: 1 automatic, 0 manual (the set's byte as it is: range-checked 0..1, no compare)
+uint8_t automatic() { return uint8_t(control_params().get(ParamId::mode)); }
 
 // "err N" (or "saved": 0) on line 2 in place of the value, for a while
 void show_note(Panel& p, uint8_t err) {
@@ -76,7 +77,8 @@ const int16_t kSteps[] PROGMEM = {1, 10, 100, 1000};
 __attribute__((noinline)) void act(Panel& p, uint8_t b) {  // (measured: 6 B smaller than inlined)
     const uint8_t s = p.shown;
     if (b & kMenu) {
-        const uint8_t next = uint8_t(s + 1 == kScreens ? kDashboard : s + 1);
+        uint8_t next = uint8_t(s + 1);
+        if (next == kScreens) next = kDashboard;
         p.shown = next;
         p.id = ParamId(pgm_read_byte(&kScreenParam[next]));
         p.note_left = 0;
@@ -90,7 +92,7 @@ __attribute__((noinline)) void act(Panel& p, uint8_t b) {  // (measured: 6 B sma
     int32_t v;
     if (s == kDashboard && (b & kOk)) {  // manual/auto, bumpless as the shell's `mode`
         id = ParamId::mode;
-        v = uint8_t(uint8_t(control_params().get(ParamId::mode)) ^ 1);  // (0..1: the low byte)
+        v = uint8_t(automatic() ^ 1);
     } else {
         // S2/S3 (on the dashboard: m in manual only): the previous/next choice, or one raw unit (0.001),
         // x10 every 8 repeats held, up to 1.000
@@ -119,7 +121,19 @@ void print_field(Panel& p, uint8_t h) {
     const uint8_t s = p.shown;
     char* const start = p.lcd + pgm_read_byte(&kFieldAt[h]);
     char* q = start;
-    for (uint8_t n = s == kDashboard ? 8 : 16; n; --n) *q++ = ' ';
+    // the field's width in half lines: the dashboard's 1, the others' 2 (LDI, CPSE, LDI: the compiler's
+    // branches take 4 B more)
+    static_assert(kDashboard == 0, "the dashboard is screen 0");
+    uint8_t halves;
+    asm("ldi %0, 1\n\t"
+        "cpse %1, __zero_reg__\n\t"
+        "ldi %0, 2"
+        : "=&d"(halves)
+        : "r"(s));
+    p.field = uint8_t(h + halves);  // the next one
+    uint8_t n = uint8_t(halves << 3);
+    do *q++ = ' ';
+    while (--n);
     g_text_to = start;
     if (h == 2 && p.note_left) {
         if (p.note) line_err(p.note);
@@ -141,7 +155,7 @@ void print_field(Panel& p, uint8_t h) {
     } else {
         put_param_value(p.id);
     }
-    g_text_to = nullptr;
+    line_to_uart();
     p.sent = 0;
 }
 
@@ -187,7 +201,9 @@ __attribute__((noinline)) void panel_service() {  // one symbol: bench_firmware 
         }
         if (!t) {  // every 256 ms
             p.field = 0;
-            if (p.note_left) --p.note_left;
+            // (counted down to 0, where it stays: tested by the sign after the decrement, 2 B less)
+            const uint8_t left = uint8_t(p.note_left - 1);
+            if (int8_t(left) >= 0) p.note_left = left;
         }
     }
     lcd_step(p);
@@ -196,7 +212,6 @@ __attribute__((noinline)) void panel_service() {  // one symbol: bench_firmware 
     // control step runs in it): the panel never delays a control update.
     const uint8_t f = p.field;
     if (f < 4 && phase) {
-        p.field = uint8_t(f + (p.shown == kDashboard ? 1 : 2));
         print_field(p, f);
     }
 }
