@@ -35,3 +35,10 @@ target_link_libraries(pssim PUBLIC psdesign PkgConfig::SIMAVR PkgConfig::SIMAVRP
 add_executable(pssim_cli tools/pssim_main.cpp tools/key_input.cpp tools/lcd_outputs.cpp)
 set_target_properties(pssim_cli PROPERTIES OUTPUT_NAME pssim)
 target_link_libraries(pssim_cli PRIVATE pssim)
+
+# pssoak: hours of the application image under random input, invariants checked (docs/testing-soak.md)
+add_executable(pssoak tools/pssoak_main.cpp soak/soak_commands.cpp soak/soak_ring.cpp soak/soak_run.cpp)
+target_include_directories(pssoak PRIVATE soak)
+target_link_libraries(pssoak PRIVATE pssim psapp)  # CLI11: header-only
+target_compile_definitions(pssoak PRIVATE PSSOAK_DEFAULT_FIRMWARE="${FW_OUTPUT_DIR}/pscontrol.elf")
+add_dependencies(pssoak avr_images)

@@ -9,6 +9,7 @@ add_executable(unit_tests
   unit/test_design_tables.cpp
   unit/test_laws_vs_reference.cpp
   unit/test_anti_windup_bumpless.cpp
+  unit/test_control_properties.cpp
   unit/test_closed_loop_reference.cpp
   unit/test_psctl_design_cli.cpp
   unit/test_psctl_tune_table2.cpp

@@ -1,6 +1,7 @@
 # The application firmware (build/fw/pscontrol.elf, the ATmega88 product image) in simavr through the harness, and the
 # images of every device built from the same sources (test_devices.cpp: pscontrol-<mcu>.elf).
-add_executable(firmware_tests test_closed_loop.cpp test_shell.cpp test_store.cpp test_devices.cpp test_panel.cpp)
+add_executable(firmware_tests test_closed_loop.cpp test_shell.cpp test_store.cpp test_devices.cpp test_panel.cpp
+                              test_random_stream_findings.cpp)  # pssoak's findings, reproduced
 target_link_libraries(firmware_tests PRIVATE pssim psapp GTest::gtest_main)  # psapp: the EEPROM layout
 target_include_directories(firmware_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ../support)
 target_compile_definitions(firmware_tests PRIVATE FW_IMAGE="${FW_OUTPUT_DIR}/pscontrol.elf"

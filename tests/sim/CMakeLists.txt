@@ -1,6 +1,7 @@
 # Harness tests: plants against closed forms; the harness with the probe image in simavr; the CLI.
 add_executable(sim_tests test_plants.cpp test_harness.cpp test_pssim_cli.cpp test_bootloader.cpp test_devices.cpp
-                         test_lcd.cpp test_lcd_cli.cpp test_heater_cli.cpp)
+                         test_lcd.cpp test_lcd_cli.cpp test_heater_cli.cpp
+                         test_boot_random_frames.cpp)
 target_link_libraries(sim_tests PRIVATE pssim GTest::gtest_main)
 target_include_directories(sim_tests PRIVATE ../support ${CMAKE_SOURCE_DIR}/bootloader)  # boot_format.h
 target_compile_definitions(sim_tests PRIVATE PROBE_ELF="${FW_OUTPUT_DIR}/harness_probe.elf"
@@ -83,3 +84,8 @@ add_test(NAME study_heating_reduced
   COMMAND bash ${PROJECT_SOURCE_DIR}/tools/psstudy/study_heating.sh $<TARGET_FILE_DIR:psctl> ${FW_OUTPUT_DIR}
           ${CMAKE_BINARY_DIR}/study-ctest --reduced --reuse-identification)
 set_tests_properties(study_heating_reduced PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED heater_identified)
+
+# One simulated hour of pssoak (./run soak runs 24): random commands, bytes, saves, power cuts, invariants
+# checked (docs/testing-soak.md). About 11 s of CPU (more under ASan).
+add_test(NAME soak_one_hour COMMAND pssoak --hours 1 --seed 1)
+set_tests_properties(soak_one_hour PROPERTIES LABELS soak TIMEOUT 600)
