@@ -191,6 +191,9 @@ void Soak::check_events_listing(const std::string& r) {
         Event e{uint16_t(seq), EventKind(kind), uint8_t(arg), sample};
         if (!listed_.empty() && !seq_newer(e.seq, listed_.back().seq)) fail("events listed out of order: " + l);
         listed_.push_back(e);
+        // events logged: the seqs' advance (they wrap at 2^16; a blank EEPROM starts at 0)
+        if (!any_event_) sum_.events = long(e.seq) + 1;
+        else if (seq_newer(e.seq, max_seq_)) sum_.events += uint16_t(e.seq - max_seq_);
         if (!any_event_ || seq_newer(e.seq, max_seq_)) max_seq_ = e.seq;
         any_event_ = true;
     }
@@ -292,11 +295,18 @@ void Soak::burst() {
     run_to(now() + 0.15);
     // an empty line ends a fragment whose end was lost (docs/protocol.md); otherwise it is ignored
     board_->uart().send("\n", board_->sim().time());
-    run_to(now() + 0.01);
+    // the answers may wait behind a full transmit buffer: until none has come for 50 ms
+    run_to(now() + 0.05);
+    for (size_t n = ~size_t(0); n != replies_.size();) {
+        n = replies_.size();
+        run_to(now() + 0.05);
+    }
     if (int(replies_.size()) > lines)
         fail("random bytes '" + shown(b) + "' got " + std::to_string(replies_.size()) + " replies for " + std::to_string(lines) + " lines");
     for (const std::string& r : replies_)
         if (!starts(r, "err ")) fail("random bytes '" + shown(b) + "' answered '" + r + "'");
+    if (opt_.verbose)
+        std::printf("%s  %s -> %zu err replies\n", clock_text(now()).c_str(), shown(b).c_str(), replies_.size());
     replies_.clear();
 }
 
@@ -489,7 +499,6 @@ void Soak::tracking_phase() {
 Summary Soak::summary() const {
     Summary s = sum_;
     s.hours = now() / 3600;
-    s.events = any_event_ ? long(max_seq_) + 1 : 0;
     s.wall_s = wall_s() - wall0_;
     return s;
 }
