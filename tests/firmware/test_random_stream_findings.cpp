@@ -32,8 +32,8 @@ double worst_tracking_pct(const char* const* sets, int n, double w, double settl
 
 }  // namespace
 
-// (The `events` listing one line off its count is reproduced by `pssoak --hours 1 --seed 1
-// --no-tolerance`: the soak's exact stream, at 00:27:08.753; a scan of `events` at every 0.25 ms after a
+// (The `events` listing one line off its count is reproduced by `pssoak --hours 1 --seed 2
+// --no-tolerance`: the soak's exact stream, at 00:09:16.199; a scan of `events` at every 0.25 ms after a
 // `set` did not meet it.)
 
 // The bilinear PID (Bengtsson eq. 21, u(n) = u(n-2) + ...) with T_D > 0 on the RC with the 20 kOhm load
@@ -49,7 +49,7 @@ TEST(RandomStreamFindings, DISABLED_BilinearPidWithTdSettlesOnTheLoadedRc) {
 
 // The same law without T_D: its numerator cancels the pole at z = -1, so a sample-to-sample alternating
 // part of the output, once the step excited it, never decays (here 2.67 V / 3.25 V every 96 ms for
-// minutes), and y ripples by more than 1 % of w (pssoak seed 1 at 00:11:12).
+// minutes), and y ripples by more than 1 % of w (found by pssoak seed 1 in an earlier version of its stream).
 TEST(RandomStreamFindings, DISABLED_BilinearPidWithoutTdHasNoStandingAlternation) {
     const char* sets[] = {"set algo bilinear-pid", "set kr 1.864", "set ti 0.445", "set tv 0.096", "set eps 0.704"};
     EXPECT_LE(worst_tracking_pct(sets, 5, 2.957, 40), 1.0);
