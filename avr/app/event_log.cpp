@@ -93,7 +93,7 @@ void events_note_sample(uint32_t n) {
 // overwritten needs no test of its own: its seq's low byte is written first and always changes (by 32).
 // Seqs are compared by their low bytes (8-bit code): the window is 40 long, and the ring's entries are
 // written in seq order, so an entry with the right low byte holds the seq itself.
-__attribute__((noinline)) void events_list_begin() {  // the shell calls it twice
+void events_list_begin() {
     EventLog& l = g_log;
     l.list_seq = uint8_t(l.oldest - kEventRingEntries);
 }

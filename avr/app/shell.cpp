@@ -33,7 +33,7 @@ constexpr uint8_t kDataLineMax = 57;
 
 // A reply too long for one main-loop pass is made a piece a pass (the controller runs in between):
 // `get` a parameter a pass, `status` a number a pass, `events` an entry a pass.
-enum Job : uint8_t { j_none, j_get, j_status, j_count, j_list };
+enum Job : uint8_t { j_none, j_get, j_status, j_list };
 
 // All the shell's state in one struct. (Reached through a pointer hidden from the optimizer it cost 230 B
 // more: LTO inlines the shell into main, whose register pressure then spills the field addresses.)
@@ -41,7 +41,7 @@ struct Shell {
     char in[kInputMax + 1];
     uint8_t len;
     uint8_t line_err;  // Err of the line being received (the first fault; a lost byte wins), 0: none
-    uint8_t job_n;     // j_get: parameters done; j_status: pieces done; j_count: entries counted (0: none)
+    uint8_t job_n;     // j_get: parameters done; j_status: pieces done; j_list: passes (0: none)
     uint16_t log_every;    // `log every N` (0: off)
     uint16_t log_left;     // steps to the next data line, counted down (0: off: one test for both)
     uint16_t log_dropped;  // data lines not sent
@@ -219,13 +219,6 @@ void end_job(Shell& sh) {
     sh.job_n = 0;
 }
 
-// The event log read from its oldest entry again, for counting and then for listing. (Inlined in both:
-// 10 B smaller than one out-of-line copy, measured.)
-void list_from_start(Shell& sh, Job j) {
-    events_list_begin();
-    start_job(sh, j);
-}
-
 // One piece of the reply in progress.
 void job_step(Shell& sh) {
     Event e;
@@ -240,19 +233,19 @@ void job_step(Shell& sh) {
             status_piece(sh, n);
             pieces = kStatusPieces;
             break;
-        // "ok events=N", an entry counted a pass. Not events_count() in one pass: the listing then starts
-        // while the newest entry may still be written to the ring, and event_log skips it (measured:
-        // FirmwareShell.EveryEventLineCarriesItsArgument)
-        case j_count:
-            if (events_list_next(e)) return;  // one more (job_n)
+        // An entry a pass, then "ok events=N", N the lines this walk listed. (Protocol 2 counted first, in
+        // a walk of its own: one line off when the ring writer finished an entry or an event was logged
+        // between the two walks; found by pssoak, docs/testing.md.)
+        default:  // j_list
+            if (uart_tx_free() < 32) {
+                sh.job_n = n;  // no line this pass: job_n counts the lines
+                return;
+            }
+            if (events_list_next(e)) return event_line(e);
             ok();
             line_P(PSTR(" events="));
             line_u8(n);
             line_end();
-            return list_from_start(sh, j_list);
-        default:  // j_list
-            if (uart_tx_free() < 32) return;
-            if (events_list_next(e)) return event_line(e);
             return end_job(sh);
     }
     if (uint8_t(n + 1) == pieces) {  // the last piece ends the line
@@ -358,7 +351,9 @@ void run(Shell& sh, char* s) {
             return;
         case c_load:
         case c_defaults: return replace(cmd == c_load);
-        case c_events: return list_from_start(sh, j_count);  // counted first, then listed: job_step
+        case c_events:  // listed from the oldest entry, then counted: job_step
+            events_list_begin();
+            return start_job(sh, j_list);
         case c_log: return log_command(sh, a, b);
         case c_version:
             ident();

@@ -1,9 +1,9 @@
-// What `version` (and the greeting after reset) says: "pscontrol 0.2.0 p2 atmega88", the firmware's
+// What `version` (and the greeting after reset) says: "pscontrol 0.3.0 p3 atmega88", the firmware's
 // version, the protocol's (psapp/protocol_codes.hpp: psctl refuses one it does not know) and the chip
 // (psctl flash checks --part against it).
 #pragma once
-#define PSCONTROL_VERSION "0.2.0"
-#define PSCONTROL_PROTOCOL "p2"  // = pscontrol::kProtocolVersion (static_assert in shell.cpp)
+#define PSCONTROL_VERSION "0.3.0"
+#define PSCONTROL_PROTOCOL "p3"  // = pscontrol::kProtocolVersion (static_assert in shell.cpp)
 #if defined(__AVR_ATmega88__)
 #define PSCONTROL_MCU "atmega88"
 #elif defined(__AVR_ATmega168__)

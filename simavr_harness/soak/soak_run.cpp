@@ -172,16 +172,8 @@ void Soak::check_events_listing(const std::string& r) {
     int count = -1;
     if (std::sscanf(r.c_str(), "ok events=%d", &count) != 1 || count < 0 || count > kEventRingEntries + 8)
         fail("'events' answered '" + r + "'");
-    const double end = now() + 2.0;
-    while (int(events_.size()) < count && now() < end) run_to(now() + 0.002);
-    run_to(now() + 0.05);  // and nothing more
-    // A known firmware issue (found by this soak, docs/testing-soak.md): the count and the listing are two
-    // walks over the window [oldest queued - 32, next); when the ring writer finishes an entry between them
-    // the listing starts one later (one line short), when an event is logged between them it ends one
-    // later (one line more). Tolerated by one line, and counted.
-    if (opt_.tolerate_known_issues && std::abs(int(events_.size()) - count) == 1) ++sum_.events_listing_off;
-    else if (int(events_.size()) != count)
-        fail("'" + r + "' followed by " + std::to_string(events_.size()) + " event lines");
+    // protocol 3: the lines came before the count, which counts them (one walk)
+    if (int(events_.size()) != count) fail("'" + r + "' after " + std::to_string(events_.size()) + " event lines");
     listed_.clear();
     for (const std::string& l : events_) {
         unsigned seq, sample, kind, arg;

@@ -30,7 +30,6 @@ struct Options {
     std::string eeprom_file;  // the run's EEPROM (created blank, removed at the end)
     bool saves_and_cuts = true;  // false: the random streams alone (no saves, no power cuts)
     bool verbose = false;
-    bool tolerate_known_issues = true;  // false: the `events` count issue fails the run (its reproduction)
 };
 
 struct Summary {
@@ -43,7 +42,6 @@ struct Summary {
     long load_switches = 0;
     long saves = 0, cuts = 0, cuts_in_save = 0, restores_checked = 0, ring_checks = 0;
     long events = 0;  // events logged (the ring's seqs)
-    long events_listing_off = 0;  // listings one line off their count: the known firmware issue (soak_run.cpp)
     int worst_stack_free = 1 << 30;
     long boards = 0;
 };

@@ -2,7 +2,6 @@
 // invariants checked all along (simavr_harness/soak/soak_run.hpp, docs/testing-soak.md).
 //   pssoak --hours 24 --seed 7            the soak (./run soak)
 //   pssoak --hours 1 --no-cuts            the random streams alone: no saves, no power cuts
-//   pssoak --hours 1 --no-tolerance       the known firmware issue fails the run too (its reproduction)
 // Exit status 0: every invariant held (the summary says what ran); 1: the first broken one, with its
 // simulated time and the seed; 2: bad usage.
 #include <CLI/CLI.hpp>
@@ -24,8 +23,8 @@ void print_summary(const pssoak::Summary& s, uint32_t seed) {
                 s.tracking_checks, s.worst_tracking_pct, s.load_switches);
     std::printf("  saves          %ld; power cuts %ld (%ld inside a save), sets restored %ld\n", s.saves, s.cuts,
                 s.cuts_in_save, s.restores_checked);
-    std::printf("  events         %ld logged, ring checked %ld times; listings one line off (known issue) %ld\n",
-                s.events, s.ring_checks, s.events_listing_off);
+    std::printf("  events         %ld logged, ring checked %ld times, every listing as long as its count\n", s.events,
+                s.ring_checks);
     if (s.worst_stack_free < (1 << 30)) std::printf("  worst stack    %d bytes never touched\n", s.worst_stack_free);
 }
 
@@ -42,8 +41,6 @@ int main(int argc, char** argv) {
     app.add_option("--firmware", o.firmware, "the application image")->check(CLI::ExistingFile);
     app.add_flag("--no-cuts", no_cuts, "the random streams alone: no saves, no power cuts");
     app.add_flag("-v,--verbose", o.verbose, "print every command and its reply");
-    bool strict = false;
-    app.add_flag("--no-tolerance", strict, "fail on the known firmware issue too (docs/testing-soak.md)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -51,7 +48,6 @@ int main(int argc, char** argv) {
         return 2;
     }
     o.saves_and_cuts = !no_cuts;
-    o.tolerate_known_issues = !strict;
     o.eeprom_file = "/tmp/pssoak-" + std::to_string(getpid()) + ".eeprom";
     pssoak::Soak soak(o);
     try {

@@ -26,7 +26,7 @@ long missed_samples(const std::string& status) {
 
 TEST(FirmwareShell, EveryCommandAnswers) {
     FirmwareBoard f;
-    EXPECT_EQ(f.ask("version"), "ok pscontrol 0.2.0 p2 " FW_MCU);
+    EXPECT_EQ(f.ask("version"), "ok pscontrol 0.3.0 p3 " FW_MCU);
     EXPECT_EQ(f.ask("status").substr(0, 17), "ok mode=auto w=0 ");
     EXPECT_EQ(f.ask("get"), "ok algo=ps mode=auto kr=1.000 ti=0.500 td=0.000 tv=0.110 eps=1.000 w=0.000 "
                             "m=0.000 wsrc=uart");
@@ -45,10 +45,16 @@ TEST(FirmwareShell, EveryCommandAnswers) {
     EXPECT_EQ(f.ask("log every 5"), "ok log every=5");
     EXPECT_EQ(f.ask("log on"), "ok log every=1");
     EXPECT_EQ(f.ask("log off"), "ok log every=0");
+    const size_t from = f.lines.size();
     const auto ev = f.event_lines();
     ASSERT_FALSE(ev.empty());
     EXPECT_EQ(f.replies.back().substr(0, 10), "ok events=");
     EXPECT_EQ(f.replies.back(), "ok events=" + std::to_string(ev.size()));
+    // protocol 3: the count is the last line, after the lines it counts
+    ASSERT_GT(f.lines.size(), from);
+    size_t last = f.lines.size() - 1;
+    while (last > from && f.lines[last].rfind("ok events=", 0) != 0) --last;
+    for (size_t i = last + 1; i < f.lines.size(); ++i) EXPECT_NE(f.lines[i].rfind("ev ", 0), 0u) << f.lines[i];
     EXPECT_EQ(f.ask("boot"), "err 14");  // no bootloader in this board
 }
 

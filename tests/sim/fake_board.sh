@@ -40,7 +40,7 @@ while :; do
     echo "$line" >>"$log"
     if [ "$behaviour" = slow ]; then sleep 0.3; fi
     case $line in
-    version) if [ "$behaviour" = old ]; then echo "ok pscontrol 0.1.0"; else echo "ok pscontrol 0.2.0 p2 atmega88"; fi ;;
+    version) if [ "$behaviour" = old ]; then echo "ok pscontrol 0.1.0"; else echo "ok pscontrol 0.3.0 p3 atmega88"; fi ;;
     get) echo "ok algo=ps mode=$mode kr=1.000 ti=0.500 td=0.000 tv=0.110 eps=1.000 w=0.000 m=$m wsrc=uart" ;;
     "get tv") echo "ok tv=0.110" ;;
     "get eps") echo "ok eps=1.000" ;;

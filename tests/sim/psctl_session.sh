@@ -237,7 +237,7 @@ chatter)
     rc=0; timeout 30 "$psctl" --port "$work/fake" --timeout 1 status 2>"$work/err.txt" || rc=$?
     stop_fake
     [ "$rc" -eq 3 ] || fail "protocol 1: exit status $rc: $(cat "$work/err.txt")"
-    grep -q "pscontrol 0.1.0 speaks protocol p1, this psctl knows only p2" "$work/err.txt" || fail "message: $(cat "$work/err.txt")"
+    grep -q "pscontrol 0.1.0 speaks protocol p1, this psctl knows only p3" "$work/err.txt" || fail "message: $(cat "$work/err.txt")"
     ;;
 restore)
     # a board that loses the first `log off` (no reply, the data lines go on): psctl repeats it, and the

@@ -378,7 +378,7 @@ TEST(PssimCli, AvrdudeReadsTheDocumentedFusesThroughPsboot) {
     // with the ATmega168's application loaded (the default image is the ATmega88's, which an ATmega168
     // does not run: psboot would answer only in its first second)
     EXPECT_EQ(avrdude_fuses("m168", std::string("--mcu atmega168 --firmware ") + APP_M168_HEX + " --bootloader " + BOOT_M168_HEX,
-                            "ok pscontrol 0.2.0 p2 atmega168 ready"),
+                            "ok pscontrol 0.3.0 p3 atmega168 ready"),
               "0xe2\n0xdd\n0xfc\n0xef\n");
     EXPECT_EQ(avrdude_fuses("m88", std::string("--firmware none --mcu atmega88 --bootloader ") + BOOT_M88_HEX +
                                        " --fuses 62,DF,F9,3F"),

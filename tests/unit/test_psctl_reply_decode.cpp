@@ -8,9 +8,9 @@ using namespace psctl;
 
 TEST(PsctlReplyDecode, VersionNamesProtocolAndChip) {
     FirmwareId id;
-    ASSERT_TRUE(parse_firmware_id("pscontrol 0.2.0 p2 atmega88", id));
-    EXPECT_EQ(id.version, "0.2.0");
-    EXPECT_EQ(id.protocol, 2);
+    ASSERT_TRUE(parse_firmware_id("pscontrol 0.3.0 p3 atmega88", id));
+    EXPECT_EQ(id.version, "0.3.0");
+    EXPECT_EQ(id.protocol, 3);
     EXPECT_EQ(id.mcu, "atmega88");
     ASSERT_TRUE(parse_firmware_id("pscontrol 0.1.0", id));  // before the protocol had a number
     EXPECT_EQ(id.protocol, 1);

@@ -74,7 +74,7 @@ bool Device::pump(double timeout_s) {
     return true;
 }
 
-std::string Device::reply_line(const std::string& what) {
+std::string Device::reply_line(const std::string& what, std::vector<std::string>* event_lines) {
     std::string others;
     bool data = false;
     // one deadline for the reply, however many other lines arrive before it (a chattering device)
@@ -98,17 +98,19 @@ std::string Device::reply_line(const std::string& what) {
         if (parse_data_line(*l, d)) {
             data = true;
             if (sink_) sink_(d);
-        } else if (!is_greeting(*l) && l->rfind("ev ", 0) != 0 && others.empty()) {
+        } else if (l->rfind("ev ", 0) == 0) {
+            if (event_lines) event_lines->push_back(*l);
+        } else if (!is_greeting(*l) && others.empty()) {
             others = *l;
         }
     }
 }
 
-std::string Device::command(const std::string& line) {
+std::string Device::command(const std::string& line, std::vector<std::string>* event_lines) {
     if (reply_owed_) resync();
     port_.write(line + "\n", timeout_s_);
     reply_owed_ = true;  // until its reply is read (a timeout or Ctrl-C leaves it owed)
-    const std::string r = reply_line(line);
+    const std::string r = reply_line(line, event_lines);
     reply_owed_ = false;
     if (r.rfind("err", 0) == 0) throw DeviceRefused("'" + line + "': " + error_text(r));
     return r.size() > 3 ? r.substr(3) : "";
@@ -128,19 +130,18 @@ void Device::resync() {
 }
 
 std::vector<std::string> Device::events() {
-    const std::string r = command("events");  // "events=N"
+    // protocol 3: the `ev` lines, oldest first, then "ok events=N", N counting the lines of the same walk
+    std::vector<std::string> lines;
+    const std::string r = command("events", &lines);  // "events=N"
     const auto eq = r.find('=');
-    const int n = eq == std::string::npos ? 0 : std::atoi(r.c_str() + eq + 1);
-    // the firmware keeps 32 in its ring and a few not yet written: a count far beyond is not a board's
-    if (n < 0 || n > 1000) throw LinkError(port_.path() + ": answers something else to 'events': 'ok " + r + "'");
+    if (r.rfind("events=", 0) != 0 || eq == std::string::npos)
+        throw LinkError(port_.path() + ": answers something else to 'events': 'ok " + r + "'");
+    const int n = std::atoi(r.c_str() + eq + 1);
+    if (n != int(lines.size()))
+        throw LinkError(port_.path() + ": the event list has " + std::to_string(lines.size()) + " lines, its count says " +
+                        std::to_string(n) + " (lines lost on the serial line?)");
     std::vector<std::string> out;
-    const auto deadline = deadline_in(timeout_s_ + 0.05 * n);  // ~12 ms a line at 38400 baud, and margin
-    while (int(out.size()) < n) {
-        const auto l = port_.read_line(deadline);
-        if (!l) throw LinkError(port_.path() + ": the event list stopped after " + std::to_string(out.size()) + " of " +
-                                std::to_string(n) + " lines");
-        if (l->rfind("ev ", 0) == 0) out.push_back(event_text(*l));
-    }
+    for (const std::string& l : lines) out.push_back(event_text(l));
     return out;
 }
 

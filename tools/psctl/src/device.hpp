@@ -31,7 +31,8 @@ public:
     explicit Device(const std::string& port, double timeout_s = 2.0, bool any_protocol = false);
 
     // Sends the command; returns the text after "ok " (DeviceRefused with the error's name on err).
-    std::string command(const std::string& line);
+    // event_lines: where the `ev ...` lines before the reply go (`events`), else they are dropped
+    std::string command(const std::string& line, std::vector<std::string>* event_lines = nullptr);
     // `events`: the reply's event lines, with the names ("ev seq=12 n=345 saved slot=0").
     std::vector<std::string> events();
     // Every parameter as the firmware prints it (`get`): name -> text.
@@ -45,11 +46,11 @@ public:
     // the mode) run, each still bounded by the timeout.
     void restoring() { port_.interruptible(false); }
     const std::string& port() const { return port_.path(); }
-    const std::string& firmware() const { return firmware_; }  // "pscontrol 0.2.0 p2 atmega88"
+    const std::string& firmware() const { return firmware_; }  // "pscontrol 0.3.0 p3 atmega88"
     const FirmwareId& id() const { return id_; }
 
 private:
-    std::string reply_line(const std::string& what);
+    std::string reply_line(const std::string& what, std::vector<std::string>* event_lines = nullptr);
     void resync();              // before a command, when an earlier one's reply never came
     bool reply_owed_ = false;
     SerialPort port_;

@@ -7,11 +7,11 @@
 namespace psctl {
 
 struct FirmwareId {
-    std::string version;  // "0.2.0"
-    int protocol = 1;     // "p2"; a firmware from before the protocol had a number says none: 1
+    std::string version;  // "0.3.0"
+    int protocol = 1;     // "p3"; a firmware from before the protocol had a number says none: 1
     std::string mcu;      // "atmega88"; empty before protocol 2
 };
-// From the text after "ok " of `version` ("pscontrol 0.2.0 p2 atmega88"); false if it is not pscontrol's.
+// From the text after "ok " of `version` ("pscontrol 0.3.0 p3 atmega88"); false if it is not pscontrol's.
 bool parse_firmware_id(const std::string& reply, FirmwareId& id);
 
 // "err 2" -> "out of range"; an unknown number -> "error 99 (unknown to this psctl)".

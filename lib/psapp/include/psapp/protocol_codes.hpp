@@ -11,8 +11,8 @@
 
 namespace pscontrol {
 
-// In `version` as "p2": psctl refuses a board whose protocol it does not know.
-constexpr uint8_t kProtocolVersion = 2;
+// In `version` as "p3": psctl refuses a board whose protocol it does not know.
+constexpr uint8_t kProtocolVersion = 3;
 
 // `err N`. 1..3 are parse_param's results, 16 + s the controller's Status s.
 enum class Err : uint8_t {
