@@ -46,9 +46,11 @@ struct PwmHooks {
         const uint64_t now = self->sim_.cycles();
         const uint8_t mode = self->wgm_;
         const bool fast8to10 = mode >= 5 && mode <= 7;
-        if (fast8to10 && (v & 0xFF) == (self->ocr1a_ & 0xFF) && now - self->ocr_low_write_ > 16)
-            self->defect("OCR1A: a change of the high byte only is ignored by simavr 1.6 in fast PWM modes 5-7 "
-                         "(write OCR1A twice, e.g. OCR1A = v ^ 1; OCR1A = v;)");
+        // A change of the high byte alone is a defect only if no write follows at once: the workaround's
+        // pair (v ^ 1, then v) may change only the high byte in its first write, when v ^ 1 has the old low
+        // byte (old 0x0FE, new 0x1FF); its second write changes the low byte (found by pssoak).
+        if (self->high_only_at_ && now - self->high_only_at_ > 16) self->report_high_only();
+        self->high_only_at_ = fast8to10 && (v & 0xFF) == (self->ocr1a_ & 0xFF) ? now : 0;
         // The overflow ISR writes within a few hundred cycles of TOV; later writes are mid-period.
         static const uint16_t prescalers[8] = {0, 1, 8, 64, 256, 1024, 0, 0};
         const uint16_t top = mode == 5 ? 255 : mode == 6 ? 511 : 1023;
@@ -56,7 +58,6 @@ struct PwmHooks {
         if (fast8to10 && self->last_tov_ && now - self->last_tov_ > 400 && now - self->last_tov_ < period)
             self->defect("OCR1A written mid-period (outside TIMER1_OVF): simavr 1.6 applies it at once and "
                          "glitches that period; update it in the overflow interrupt");
-        self->ocr_low_write_ = now;
         self->ocr1a_ = v;
     }
     static void tov(avr_irq_t*, uint32_t v, void* p) {
@@ -72,6 +73,19 @@ PwmOutput::PwmOutput(Simulator& sim, bool strict) : sim_(sim), strict_(strict) {
         avr_irq_register_notify(avr_iomem_getirq(avr, r, nullptr, AVR_IOMEM_IRQ_ALL), PwmHooks::reg, this);
     avr_irq_register_notify(avr_iomem_getirq(avr, kOcr1al, nullptr, AVR_IOMEM_IRQ_ALL), PwmHooks::ocr, this);
     avr_irq_register_notify(avr_get_interrupt_irq(avr, kTimer1OvfVector) + AVR_INT_IRQ_PENDING, PwmHooks::tov, this);
+    // A reset clears OCR1A and stops the timer: the checks above compare with what the chip now holds (a
+    // stale OCR1A from before a power cycle made the first write after it look like a high-byte-only change:
+    // found by pssoak)
+    sim.on_reset([this] {
+        ocr1a_ = 0;
+        last_tov_ = 0;
+        high_only_at_ = 0;
+    });
+}
+
+void PwmOutput::report_high_only() {
+    defect("OCR1A: a change of the high byte only is ignored by simavr 1.6 in fast PWM modes 5-7 "
+           "(write OCR1A twice, e.g. OCR1A = v ^ 1; OCR1A = v;)");
 }
 
 void PwmOutput::defect(const std::string& what) {

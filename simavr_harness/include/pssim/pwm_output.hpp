@@ -32,6 +32,7 @@ private:
     void update_pin(uint64_t cycle);
     void check_mode();
     void defect(const std::string& what);
+    void report_high_only();
 
     Simulator& sim_;
     bool strict_;
@@ -40,7 +41,7 @@ private:
     uint64_t last_rise_ = 0, prev_rise_ = 0, last_fall_ = 0, high_in_last_period_ = 0, edges_ = 0;
     uint64_t last_tov_ = 0;
     uint16_t ocr1a_ = 0;
-    uint64_t ocr_low_write_ = 0;
+    uint64_t high_only_at_ = 0;  // a write that changed only OCR1A's high byte, unless the next one comes at once
     std::vector<EdgeFn> listeners_;
     std::string strict_failure_;
 
