@@ -71,20 +71,31 @@ const char kCommands[] PROGMEM = "get\0set\0mode\0status\0save\0load\0defaults\0
 const uint8_t kArgs[c_none + 1] PROGMEM = {0x01, 0x22, 0x11, 0, 0, 0, 0, 0, 0x12, 0, 0, 0x0F};
 
 const char kOk[] PROGMEM = "ok";
+#if defined(__AVR__)
 // (naked: a tail call, which -mcall-prologues never makes; text.cpp)
 __attribute__((naked, noinline, noclone)) void ok() {
     asm("ldi r24, lo8(%0)\n\t"
         "ldi r25, hi8(%0)\n\t"
         "rjmp %x1" ::"i"(kOk), "i"(line_P));
 }
+#else  // the host build of tests/fuzz/fuzz_shell: the same in C++
+void ok() { line_P(kOk); }
+#endif
 
 // "ok pscontrol <version> p<protocol> <chip>": `version` and the greeting
 const char* ident() { return line_P(kIdent); }
 
+#if defined(__AVR__)
 __attribute__((naked, noinline, noclone)) void err(Err) {
     asm("rcall %x0\n\t"
         "rjmp %x1" ::"i"(line_err), "i"(line_end));
 }
+#else
+void err(Err e) {
+    line_err(uint8_t(e));
+    line_end();
+}
+#endif
 
 // " name=value"
 void put_param(ParamId id) {
@@ -261,7 +272,9 @@ void log_command(Shell& sh, const char* a, const char* b) {
         every = uint16_t(n);
     }
     uint16_t* log = &sh.log_every;  // and log_left after it (LDD/STD, as in shell_service)
+#if defined(__AVR__)
     asm("" : "+z"(log));
+#endif
     log[0] = log[1] = every;
     ok();
     line_P(PSTR(" log every="));
@@ -412,7 +425,9 @@ void shell_service() {
     if (control_take_sample(sh.last)) {
         // log_every, log_left, log_dropped through a pointer (LDD/STD: 2 B, LDS/STS: 4; 20 B in all)
         uint16_t* every = &sh.log_every;
+#if defined(__AVR__)
         asm("" : "+z"(every));
+#endif
         uint16_t& left = every[1];
         if (left && !--left) {
             left = *every;

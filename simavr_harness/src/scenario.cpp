@@ -20,6 +20,14 @@ double parse_number(const std::string& s, const std::string& where, const char* 
 
 constexpr double kDefaultPress_s = 0.1;
 
+// A whole number 0..max (an ADC channel, a button), checked before it is made an int (tests/fuzz found
+// that "1e300" made int() undefined); the message says the range.
+int small_number(const std::string& s, const std::string& where, const char* what, int max, const std::string& range) {
+    const double v = parse_number(s, where, what);
+    if (!(v >= 0 && v <= max) || v != std::floor(v) || s.find('.') != std::string::npos) throw InputError(where + ": " + range);
+    return int(v);
+}
+
 // S1..S4 -> 0..3
 int button_number(const std::string& name, const std::string& where) {
     if (name.size() == 2 && name[0] == 'S' && name[1] >= '1' && name[1] <= '4') return name[1] - '1';
@@ -110,15 +118,12 @@ Scenario parse_scenario_text(const std::string& text, const std::string& origin)
         } else if (cmd == "adc") {
             need(2, 2);
             e.kind = Event::Kind::adc;
-            e.channel = int(parse_number(args[0], where, "channel"));
-            if (e.channel < 0 || e.channel > 7 || args[0].find('.') != std::string::npos)
-                throw InputError(where + ": ADC channel must be 0..7");
+            e.channel = small_number(args[0], where, "channel", 7, "ADC channel must be 0..7");
             e.value = parse_number(args[1], where, "voltage");
             if (e.value < 0 || e.value > 5.5) throw InputError(where + ": voltage must be 0..5.5 V");
         } else if (cmd == "button") {
             need(2, 2);
-            e.channel = int(parse_number(args[0], where, "button"));
-            if (e.channel < 0 || e.channel > 3) throw InputError(where + ": button must be 0..3");
+            e.channel = small_number(args[0], where, "button", 3, "button must be 0..3");
             if (args[1] == "press") e.kind = Event::Kind::button_press;
             else if (args[1] == "release") e.kind = Event::Kind::button_release;
             else throw InputError(where + ": 'button N' takes 'press' or 'release'");
@@ -134,6 +139,7 @@ Scenario parse_scenario_text(const std::string& text, const std::string& origin)
             sc.events.push_back(e);
             e.kind = Event::Kind::button_release;
             e.t += dur;
+            if (!std::isfinite(e.t)) throw InputError(where + ": the release time is not a number");  // 1e308 + 1e308
         } else if (cmd == "perturb") {
             // "-5C", "-0.5V" or "-5 C": the amount and its unit
             need(1, 2);

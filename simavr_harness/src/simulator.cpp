@@ -55,7 +55,44 @@ bool is_elf(const std::string& path) {
     return f.gcount() == 4 && std::memcmp(m, "\x7f" "ELF", 4) == 0;
 }
 
-// An ELF for the AVR: 32-bit, little-endian, e_machine EM_AVR (83); InputError otherwise.
+// What libsimavr 1.6's elf_read_firmware takes on trust (tests/fuzz/fuzz_elf found each one: a NULL
+// dereference or a division by zero inside it): every section name readable, through the header's own
+// e_shstrndx; the sections it copies (.text .data .eeprom .fuse .lock .bss) with data, and their bytes in
+// the file; .lock only with .fuse (it copies .lock from .fuse's data); every symbol table with 16-byte
+// entries and every symbol's name readable. "" if the ELF is fine, else what is wrong.
+std::string elf_reader_problem(Elf* e, const GElf_Ehdr& h) {
+    size_t shstrndx = 0;
+    if (elf_getshdrstrndx(e, &shstrndx) != 0 || shstrndx != h.e_shstrndx) return "its section names are unreadable";
+    bool fuse = false, lock = false;
+    for (Elf_Scn* scn = nullptr; (scn = elf_nextscn(e, scn)) != nullptr;) {
+        GElf_Shdr sh;
+        if (!gelf_getshdr(scn, &sh)) return "a section header is unreadable";
+        const char* nm = elf_strptr(e, shstrndx, sh.sh_name);
+        if (!nm) return "a section name is unreadable";
+        const std::string name = nm;
+        // simavr's .mmcu section (avr_mcu_section.h) would set the clock, the supply and VCD trace files
+        // that pssim sets itself (--vcd), and its reader trusts every length in it
+        if (name == ".mmcu") return "it has a simavr .mmcu section, which pssim does not take";
+        fuse = fuse || name == ".fuse";
+        lock = lock || name == ".lock";
+        const bool copied = name == ".text" || name == ".data" || name == ".eeprom" || name == ".fuse" || name == ".lock";
+        if (!copied && name != ".bss" && sh.sh_type != SHT_SYMTAB) continue;
+        Elf_Data* d = elf_getdata(scn, nullptr);
+        if (!d || (copied && d->d_size && !d->d_buf)) return "section " + name + " has no readable contents";
+        if (sh.sh_type != SHT_SYMTAB) continue;
+        if (sh.sh_entsize != sizeof(Elf32_Sym)) return "symbol table " + name + " has entries of the wrong size";
+        for (size_t i = 0; i < sh.sh_size / sh.sh_entsize; ++i) {
+            GElf_Sym sym;
+            if (!gelf_getsym(d, int(i), &sym) || !elf_strptr(e, sh.sh_link, sym.st_name))
+                return "symbol " + std::to_string(i) + " of " + name + " is unreadable";
+        }
+    }
+    if (lock && !fuse) return "it has a .lock section without a .fuse section";
+    return "";
+}
+
+// An ELF for the AVR: 32-bit, little-endian, e_machine EM_AVR (83), that libsimavr's reader can take
+// (elf_reader_problem); InputError otherwise.
 void check_avr_elf(const std::string& path) {
     if (elf_version(EV_CURRENT) == EV_NONE) throw std::runtime_error("libelf: version mismatch");
     const int fd = ::open(path.c_str(), O_RDONLY);
@@ -68,6 +105,8 @@ void check_avr_elf(const std::string& path) {
     } else if (h.e_ident[EI_CLASS] != ELFCLASS32 || h.e_ident[EI_DATA] != ELFDATA2LSB || h.e_machine != EM_AVR) {
         problem = "not an AVR image (ELF " + std::string(h.e_ident[EI_CLASS] == ELFCLASS64 ? "64" : "32") +
                   "-bit for machine " + std::to_string(h.e_machine) + "; an AVR ELF is 32-bit, machine 83)";
+    } else if (const std::string p = elf_reader_problem(e, h); !p.empty()) {
+        problem = "not an AVR image libsimavr can read: " + p;
     }
     if (e) elf_end(e);
     ::close(fd);

@@ -323,6 +323,25 @@ TEST(Scenario, MalformedLinesNameTheFileAndLine) {
     EXPECT_THROW(preset_scenario("fig99"), InputError);
 }
 
+// Found by tests/fuzz/fuzz_scenario: numbers beyond an int as a channel or button (int() of them was
+// undefined behaviour), and a press whose release time overflows to infinity.
+TEST(Scenario, HugeNumbersAreRefusedNotConverted) {
+    auto err = [](const std::string& text) {
+        try {
+            parse_scenario_text(text, "s.txt");
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_EQ(err("1 adc 1e300 2.5\n"), "s.txt:1: ADC channel must be 0..7");
+    EXPECT_EQ(err("1 adc -1e300 2.5\n"), "s.txt:1: ADC channel must be 0..7");
+    EXPECT_EQ(err("1 button 3e96 press\n"), "s.txt:1: button must be 0..3");
+    EXPECT_EQ(err("1 button 0.5 press\n"), "s.txt:1: button must be 0..3");
+    EXPECT_EQ(err("1e308 press S1 1e308\n"), "s.txt:1: the release time is not a number");
+    EXPECT_EQ(err("1 adc 4 2.5\n1 button 3 press\n1e300 press S1 1e300\n"), "no error");
+}
+
 TEST(Scenario, PresetsFollowThePaper) {
     const Scenario f12 = preset_scenario("fig12");
     int steps = 0;

@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -166,6 +167,41 @@ TEST(PssimCli, ElfForAnotherMachineIsNotAnAvrImage) {
     const auto b = pssim("--firmware none --bootloader /bin/ls --duration 0.1");
     EXPECT_EQ(b.status, 2) << b.out;
     EXPECT_TRUE(contains(b.out, "not an AVR image")) << b.out;
+}
+
+// Found by tests/fuzz/fuzz_elf: libsimavr's ELF reader trusts the file; these three damaged copies of the
+// probe image each crashed it (a division by zero, two NULL dereferences: exit 136/139). The harness
+// checks what the reader relies on first and refuses them.
+TEST(PssimCli, DamagedAvrElfIsRefusedNotACrash) {
+    std::ifstream in(PROBE_ELF, std::ios::binary);
+    const std::string elf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_GT(elf.size(), 52u);
+    auto u16 = [&](size_t at) { return unsigned(uint8_t(elf[at])) | unsigned(uint8_t(elf[at + 1])) << 8; };
+    auto u32 = [&](size_t at) { return u16(at) | u16(at + 2) << 16; };
+    const size_t shoff = u32(0x20), shentsize = u16(0x2E), shnum = u16(0x30), shstr = u16(0x32);
+    const size_t strtab = u32(shoff + shstr * shentsize + 16);  // the section names' sh_offset
+    size_t symtab = 0, text = 0;
+    for (size_t i = 1; i < shnum; ++i) {
+        const size_t h = shoff + i * shentsize;
+        if (u32(h + 4) == 2) symtab = h;  // SHT_SYMTAB
+        if (elf.compare(strtab + u32(h), 6, ".text\0") == 0) text = h;
+    }
+    ASSERT_TRUE(symtab && text);
+    auto damaged = [&](size_t at, uint32_t value, const char* tag) {
+        std::string e = elf;
+        for (int i = 0; i < 4; ++i) e[at + i] = char(value >> (8 * i));
+        const std::string f = tmp(tag);
+        std::ofstream(f, std::ios::binary) << e;
+        return f;
+    };
+    for (const std::string& f : {damaged(symtab + 36, 0, "entsize0.elf"),            // sh_entsize 0
+                                 damaged(shoff + shentsize + 0, 0xFFFFFF, "name.elf"),  // a name past the table
+                                 damaged(text + 4, 8, "nobits.elf")}) {               // .text SHT_NOBITS
+        const auto r = pssim("--firmware " + f + " --duration 0.1");
+        EXPECT_EQ(r.status, 2) << f << "\n" << r.out;
+        EXPECT_TRUE(contains(r.out, "not an AVR image libsimavr can read")) << r.out;
+        std::remove(f.c_str());
+    }
 }
 
 // Issue 12 item 12: simavr's reader printed "invalid checksum", loaded the lines before it, and the AVR

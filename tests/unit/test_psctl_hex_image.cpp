@@ -77,6 +77,20 @@ TEST(PsctlHexImage, NamesTheLineOfEveryKindOfDamage) {
     EXPECT_EQ(error_of(":020000000C945E\n" + kEnd), "");
 }
 
+// Found by tests/fuzz/fuzz_psctl_hex: a record at 0xFFFFFFF8 (extended address 0xFFFF, offset 0xFFF8) with
+// 16 bytes ended at 0x1_0000_0008, which wrapped to 8: the image "ended" at 8 and passed the area check
+// with 16 bytes at the top of the address space. Such a record is refused with its line.
+TEST(PsctlHexImage, DataBeyondThe32BitAddressSpaceIsRefused) {
+    const std::string vectors = ":0400000019C020C043\n", high = ":02000004FFFFFC\n";
+    EXPECT_EQ(error_of(vectors + high + ":10FFF800AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAA59\n" + kEnd),
+              "a.hex:3: data beyond the 32-bit address space");
+    // [lowest, end) is 32-bit: data up to 0xFFFFFFFE passes, a byte at 0xFFFFFFFF (end 2^32) does not
+    const auto s = parse_intel_hex(high + ":01FFFE00AA58\n" + kEnd, "a.hex");
+    EXPECT_EQ(s.lowest, 0xFFFFFFFEu);
+    EXPECT_EQ(s.end, 0xFFFFFFFFu);
+    EXPECT_EQ(error_of(high + ":01FFFF00AA57\n" + kEnd), "a.hex:2: data beyond the 32-bit address space");
+}
+
 TEST(PsctlHexImage, TheBuiltImagesPassForTheirOwnChipOnly) {
     const std::string fw = PSC_FW_DIR;
     EXPECT_EQ(check_error(fw + "/pscontrol.hex", "m88"), "");

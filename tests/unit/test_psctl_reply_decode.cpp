@@ -42,6 +42,16 @@ TEST(PsctlReplyDecode, EventsByName) {
     EXPECT_EQ(event_text("ev x"), "ev x");
 }
 
+// Found by tests/fuzz/fuzz_reply: only the protocol's own "ev SEQ SAMPLE KIND ARG" is decoded; a line with
+// more words or numbers wider than their fields is shown as it came.
+TEST(PsctlReplyDecode, EventLinesTheProtocolDoesNotDefineAreNotDecoded) {
+    EXPECT_EQ(event_text("ev 12 345 8 0 junk"), "ev 12 345 8 0 junk");
+    EXPECT_EQ(event_text("ev 65536 345 8 0"), "ev 65536 345 8 0");   // seq is 16 bits
+    EXPECT_EQ(event_text("ev 12 345 264 0"), "ev 12 345 264 0");     // kind is a byte (264 = 256 + saved)
+    EXPECT_EQ(event_text("ev 12 345 8 256"), "ev 12 345 8 256");     // arg is a byte
+    EXPECT_EQ(event_text("ev 65535 4294967295 8 255"), "ev seq=65535 n=4294967295 saved slot=255");
+}
+
 // Bit 7 of the arg: the operator panel made the change (param, mode-auto/-manual, saved only).
 TEST(PsctlReplyDecode, EventsFromThePanel) {
     EXPECT_EQ(event_text("ev 8 11 7 130"), "ev seq=8 n=11 param kr source=panel");
@@ -59,4 +69,7 @@ TEST(PsctlReplyDecode, StatusResetCauseByName) {
     EXPECT_EQ(status_text("mode=auto reset=4 more"), "mode=auto reset=watchdog more");
     EXPECT_EQ(status_text("mode=auto reset=0"), "mode=auto reset=unknown");
     EXPECT_EQ(status_text("mode=auto reset=9"), "mode=auto reset=9");
+    // found by tests/fuzz/fuzz_reply: 257 is no reset cause (it was read as its low byte, 1: power-on)
+    EXPECT_EQ(status_text("mode=auto reset=257"), "mode=auto reset=257");
+    EXPECT_EQ(status_text("mode=auto reset=272"), "mode=auto reset=272");  // 256 + bootloader
 }

@@ -77,6 +77,10 @@ HexSummary parse_intel_hex(const std::string& text, const std::string& origin) {
         switch (type) {
             case 0:
                 if (count) {
+                    // in 64 bits: base + addr + count can pass 2^32, and [lowest, end) would then wrap round
+                    // and hide the record from the application-area check (found by tests/fuzz)
+                    if (uint64_t(base) + addr + count > 0xFFFFFFFFull)
+                        throw std::invalid_argument(where + "data beyond the 32-bit address space");
                     const uint32_t a = base + addr;
                     s.lowest = any ? std::min(s.lowest, a) : a;
                     s.end = std::max(s.end, a + count);

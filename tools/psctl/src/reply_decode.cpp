@@ -42,9 +42,10 @@ std::string event_text(const std::string& ev_line) {
     std::istringstream s(ev_line);
     std::string ev, f[4];
     unsigned long v[4];
-    if (!(s >> ev >> f[0] >> f[1] >> f[2] >> f[3]) || ev != "ev") return ev_line;
+    if (!(s >> ev >> f[0] >> f[1] >> f[2] >> f[3]) || ev != "ev" || s >> ev) return ev_line;  // exactly 5 words
     for (int i = 0; i < 4; ++i)
         if (!number(f[i], v[i])) return ev_line;
+    if (v[0] > 0xFFFF || v[2] > 0xFF || v[3] > 0xFF) return ev_line;  // seq u16, kind and arg bytes
     const auto kind = pscontrol::EventKind(v[2]);
     const char* name = v[2] < unsigned(pscontrol::EventKind::count) ? pscontrol::event_name(kind) : nullptr;
     std::string out = "ev seq=" + f[0] + " n=" + f[1] + " " + (name ? name : "kind-" + f[2]);

@@ -98,6 +98,7 @@ inline bool event_has_source(EventKind k) {
 
 // status's reset=N: "power-on" ... "bootloader", "unknown" for 0.
 inline const char* reset_cause_name(unsigned code) {
+    if (code >= unsigned(EventKind::count)) return nullptr;  // EventKind(code) would keep its low byte only
     const EventKind k = EventKind(code);
     if (k == EventKind::reset_power_on || k == EventKind::reset_external || k == EventKind::reset_brown_out ||
         k == EventKind::reset_watchdog || k == EventKind::bootloader)
