@@ -184,7 +184,7 @@ TEST(PssimCli, DamagedAvrElfIsRefusedNotACrash) {
     for (size_t i = 1; i < shnum; ++i) {
         const size_t h = shoff + i * shentsize;
         if (u32(h + 4) == 2) symtab = h;  // SHT_SYMTAB
-        if (elf.compare(strtab + u32(h), 6, ".text\0") == 0) text = h;
+        if (elf.compare(strtab + u32(h), 6, std::string(".text", 6)) == 0) text = h;  // with its NUL
     }
     ASSERT_TRUE(symtab && text);
     auto damaged = [&](size_t at, uint32_t value, const char* tag) {

@@ -49,7 +49,7 @@ TEST(PsctlReplyDecode, EventLinesTheProtocolDoesNotDefineAreNotDecoded) {
     EXPECT_EQ(event_text("ev 65536 345 8 0"), "ev 65536 345 8 0");   // seq is 16 bits
     EXPECT_EQ(event_text("ev 12 345 264 0"), "ev 12 345 264 0");     // kind is a byte (264 = 256 + saved)
     EXPECT_EQ(event_text("ev 12 345 8 256"), "ev 12 345 8 256");     // arg is a byte
-    EXPECT_EQ(event_text("ev 65535 4294967295 8 255"), "ev seq=65535 n=4294967295 saved slot=255");
+    EXPECT_EQ(event_text("ev 65535 16777215 12 255"), "ev seq=65535 n=16777215 eeprom-corrupt bits=255");  // the widest
 }
 
 // Bit 7 of the arg: the operator panel made the change (param, mode-auto/-manual, saved only).
