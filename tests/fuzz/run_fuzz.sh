@@ -10,7 +10,7 @@ cd "$(dirname "$0")/../.."
 runs=${1:?RUNS}
 jobs=${2:-2}
 shift $(($# < 2 ? $# : 2))
-out=build-fuzz
+out=${PSC_FUZZ_BUILD:-build-fuzz}  # the build tree (another one: to time a build from scratch)
 log=${TMPDIR:-/tmp}/pscontrol-run.$(id -u)
 mkdir -p "$log"
 
@@ -37,11 +37,11 @@ run_one() {
     # text inputs: a few dozen lines are enough to reach every branch, and short inputs run fast; the
     # ELF target starts from whole (stripped) images
     local max_len=512 t0 rc=0
-    # The ELF target loads each input through Debian's libsimavr (~2.5 ms of CPU an input, and memory it
-    # never frees): a hundredth of the runs (10^5 for ./run fuzz), from whole stripped images.
+    # The ELF target starts from whole stripped images; in a smoke (< 10^7 runs) it gets a tenth of the
+    # runs: libsimavr's and libelf's readers are not instrumented, so its coverage saturates early.
     if [ "$name" = fuzz_elf ]; then
         max_len=16384
-        runs=$((runs / 100))
+        [ "$runs" -ge 10000000 ] || runs=$((runs / 10))
     fi
     t0=$(date +%s.%N)
     # libsimavr's own never-freed allocations (the ELF target) are suppressed as in ./run test-asan
