@@ -263,6 +263,10 @@ void Simulator::load_image(const std::string& path, bool bootloader) {
                                     "give the .hex instead");
         if (fw->flashbase + fw->flashsize > flash_size())
             throw InputError(path + ": image larger than the " + std::to_string(flash_size() / 1024) + " KB flash");
+        // avr_load_firmware copies .eeprom and .fuse without a bound (tests/fuzz/fuzz_elf: a 651-byte .eeprom)
+        if (fw->eesize > avr_->e2end + 1u || fw->fusesize > sizeof avr_->fuse)
+            throw InputError(path + ": its .eeprom (" + std::to_string(fw->eesize) + " B) or .fuse (" +
+                             std::to_string(fw->fusesize) + " B) section is larger than the chip's");
         avr_load_firmware(avr_, fw.get());
         avr_->frequency = frequency_;  // an .mmcu section must not change the clock we run at
         avr_->vcc = avr_->avcc = avr_->aref = 5000;

@@ -204,6 +204,14 @@ TEST(PssimCli, DamagedAvrElfIsRefusedNotACrash) {
     }
 }
 
+// Found by tests/fuzz/fuzz_elf after 6.6 million inputs: an ELF whose .eeprom section (651 B) is larger than
+// the ATmega88's 512 B EEPROM overflowed it inside libsimavr's avr_load_firmware (SIGSEGV).
+TEST(PssimCli, ElfWithTooLargeEepromSectionIsRefused) {
+    const auto r = pssim("--firmware " PSC_SOURCE_DIR "/tests/fuzz/corpus/fuzz_elf/eeprom-too-large.elf --duration 0.1");
+    EXPECT_EQ(r.status, 2) << r.out;
+    EXPECT_TRUE(contains(r.out, ": its .eeprom (651 B) or .fuse (0 B) section is larger than the chip's")) << r.out;
+}
+
 // Issue 12 item 12: simavr's reader printed "invalid checksum", loaded the lines before it, and the AVR
 // crashed (exit 1, with a "1280 bytes free (SRAM 0x500..0x4ff used)" stack line).
 TEST(PssimCli, HexWithABadChecksumIsRefusedNamingTheLine) {
