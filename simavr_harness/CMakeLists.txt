@@ -37,7 +37,7 @@ add_executable(pssim_cli tools/pssim_main.cpp tools/key_input.cpp tools/lcd_outp
 set_target_properties(pssim_cli PROPERTIES OUTPUT_NAME pssim)
 target_link_libraries(pssim_cli PRIVATE pssim)
 
-# pssoak: hours of the application image under random input, invariants checked (docs/testing-soak.md)
+# pssoak: hours of the application image under random input, invariants checked (docs/testing.md)
 add_executable(pssoak tools/pssoak_main.cpp soak/soak_commands.cpp soak/soak_ring.cpp soak/soak_run.cpp)
 target_include_directories(pssoak PRIVATE soak)
 target_link_libraries(pssoak PRIVATE pssim psapp)  # CLI11: header-only

@@ -32,7 +32,7 @@ gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 30)
 add_subdirectory(bench)
 add_subdirectory(sim)
 add_subdirectory(firmware)
-include(${CMAKE_CURRENT_SOURCE_DIR}/golden/golden.cmake)  # golden traces and cycle/size budgets (docs/testing-golden.md)
+include(${CMAKE_CURRENT_SOURCE_DIR}/golden/golden.cmake)  # golden traces and cycle/size budgets (docs/testing.md)
 
 # The integer-only guard of the AVR build: it must reject an image that links soft-float routines, and
 # accept the real images.

@@ -201,7 +201,11 @@ void status_piece(Shell& sh, uint8_t piece) {
     line_P(word_at(kStatusLabels, piece));
     const uint8_t k = uint8_t(piece - kFirstDrop);
     if (k < kDrops) {
+#if defined(__AVR__)
         const volatile uint16_t* const c = reinterpret_cast<const volatile uint16_t*>(pgm_read_word(&kDropCounters[k]));
+#else
+        const volatile uint16_t* const c = kDropCounters[k];  // (the host build: a pointer is wider than a word)
+#endif
         cli();
         const uint16_t v = *c;
         sei();

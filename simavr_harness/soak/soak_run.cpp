@@ -424,7 +424,7 @@ void Soak::tracking_phase() {
     d.line = "defaults";
     exec(d);
     // a tuning known to settle on the RC (K 1 or 2/3, T 0.5 or 1/3 s): PI/PS gains near the paper's
-    // Not the bilinear PID (findings of this soak, docs/testing-soak.md): its recursion u(n) = u(n-2) + ...
+    // Not the bilinear PID (findings of this soak, docs/testing.md): its recursion u(n) = u(n-2) + ...
     // has a pole at z = -1. Without T_D the numerator cancels it, and a 0/5 V-alternating part of the
     // output, once excited, never decays (y ripples by more than 1 %); with T_D (Tustin: infinite gain at
     // the Nyquist frequency) the loop locks into a 0 V / 5 V alternation for eps near 0. The random sets

@@ -261,7 +261,8 @@ void Simulator::load_image(const std::string& path, bool bootloader) {
         if (bootloader && fw->flashbase == 0)
             throw InputError(path + ": bootloader ELF loads at 0 (no __vectors symbol in the boot section); "
                                     "give the .hex instead");
-        if (fw->flashbase + fw->flashsize > flash_size())
+        // (not base + size > flash: a base near 2^32 wraps that sum; tests/fuzz/fuzz_elf, SIGSEGV in memcpy)
+        if (fw->flashbase > flash_size() || fw->flashsize > flash_size() - fw->flashbase)
             throw InputError(path + ": image larger than the " + std::to_string(flash_size() / 1024) + " KB flash");
         // avr_load_firmware copies .eeprom and .fuse without a bound (tests/fuzz/fuzz_elf: a 651-byte .eeprom)
         if (fw->eesize > avr_->e2end + 1u || fw->fusesize > sizeof avr_->fuse)

@@ -118,7 +118,7 @@ struct Options {
     bool strict = false, bench = false, verbose = false;
     pssim_cli::LcdOptions lcd;
     std::string lcd_png_at;  // as given, checked by check_lcd_options
-    std::string golden, golden_check;  // --golden FILE records, --golden-check FILE replays (docs/testing-golden.md)
+    std::string golden, golden_check;  // --golden FILE records, --golden-check FILE replays (docs/testing.md)
 };
 
 // The build tree (bin/..): golden headers name images relative to it.
@@ -392,7 +392,7 @@ int main(int argc, char** argv) {
     app.add_option("--lcd-trace", o.lcd.trace, "write the same time-stamped LCD lines into FILE");
     app.add_option("--lcd-png", o.lcd.png, "PNG of the LCD's final screen (or the one at --lcd-png-at)");
     app.add_option("--lcd-png-at", o.lcd_png_at, "simulated time T [s] of the --lcd-png picture");
-    app.add_option("--golden", o.golden, "write a golden trace of the run into FILE (docs/testing-golden.md)");
+    app.add_option("--golden", o.golden, "write a golden trace of the run into FILE (docs/testing.md)");
     app.add_option("--golden-check", o.golden_check,
                    "replay the run FILE's header describes; exit 4 at the first event that differs")
         ->excludes("--golden");

@@ -1,5 +1,5 @@
 // pssoak: hours of simulated operation of the application image under a seeded random stream, with its
-// invariants checked all along (simavr_harness/soak/soak_run.hpp, docs/testing-soak.md).
+// invariants checked all along (simavr_harness/soak/soak_run.hpp, docs/testing.md).
 //   pssoak --hours 24 --seed 7            the soak (./run soak)
 //   pssoak --hours 1 --no-cuts            the random streams alone: no saves, no power cuts
 // Exit status 0: every invariant held (the summary says what ran); 1: the first broken one, with its

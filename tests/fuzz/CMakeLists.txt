@@ -1,4 +1,4 @@
-# The libFuzzer targets (docs/testing-fuzz.md): a project of its own, built with Debian's clang by
+# The libFuzzer targets (docs/testing.md): a project of its own, built with Debian's clang by
 # `./run fuzz` / `./run fuzz-smoke` (tests/fuzz/run_fuzz.sh) into build-fuzz/. It compiles only the
 # parsers under test, from the same sources as the firmware and the host tools, with ASan + UBSan and
 # libFuzzer's coverage; nothing of the main build is needed.

@@ -13,6 +13,7 @@
 #include <avr/io.h>  // shell_host/avr/io.h: the flags (GPIOR0) and the job (GPIOR2)
 
 #include "../../avr/app/shell.hpp"
+#include "../../avr/app/version.hpp"  // the ident `version` prints (the host build is the ATmega88's)
 #include "fuzz_check.hpp"
 #include "psapp/protocol_codes.hpp"
 #include "shell_host/shell_stubs.hpp"
@@ -86,7 +87,7 @@ std::vector<std::string> reference(const std::vector<std::string>& w, ParamSet& 
             p = world().saved;
             return {"ok loaded slot=0 seq=" + std::to_string(world().save_seq)};
         case 6: default_params(p); return {"ok defaults"};
-        case 7: return {"ok events=2", "ev 1 0 1 0", "ev 2 77 8 0"};
+        case 7: return {"ev 1 0 1 0", "ev 2 77 8 0", "ok events=2"};  // protocol 3: the count last
         case 8: {
             const std::string words[] = {"off", "on", "every"};
             unsigned k = 0;
@@ -100,7 +101,7 @@ std::vector<std::string> reference(const std::vector<std::string>& w, ParamSet& 
             }
             return {"ok log every=" + std::to_string(n)};
         }
-        case 9: return {"ok pscontrol 0.2.0 p2 atmega88"};
+        case 9: return {"ok " PSCONTROL_IDENT};
         default: return {err(unsigned(Err::no_bootloader))};
     }
 }

@@ -2,7 +2,7 @@
 # Builds the libFuzzer targets (tests/fuzz/CMakeLists.txt, clang) into build-fuzz/ and runs each for RUNS
 # executions, JOBS targets at a time, each on a scratch copy of its seed corpus tests/fuzz/corpus/NAME
 # (the checked-in corpus never grows). Prints a line per target: executions, seconds, result; a crash's
-# input is kept as build-fuzz/crashes/NAME/crash-* (docs/testing-fuzz.md: how to replay it).
+# input is kept as build-fuzz/crashes/NAME/crash-* (docs/testing.md: how to replay it).
 #   tests/fuzz/run_fuzz.sh RUNS [JOBS] [NAME...]     (./run fuzz: 10^7, ./run fuzz-smoke: 10^5)
 # Exit status 1 if any target failed.
 set -euo pipefail
@@ -43,10 +43,13 @@ run_one() {
         max_len=16384
         [ "$runs" -ge 10000000 ] || runs=$((runs / 10))
     fi
+    # a smoke (CI) is the same every time: libFuzzer's seed fixed; the long runs explore with a random one
+    local seed=()
+    [ "$runs" -ge 10000000 ] || seed=(-seed=1)
     t0=$(date +%s.%N)
     # libsimavr's own never-freed allocations (the ELF target) are suppressed as in ./run test-asan
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 LSAN_OPTIONS=suppressions=$PWD/tests/sanitizer/lsan.supp \
-        "$out/bin/$name" -runs="$runs" -max_len=$max_len -print_final_stats=1 -artifact_prefix="$crashes/" \
+        "$out/bin/$name" "${seed[@]}" -runs="$runs" -max_len=$max_len -print_final_stats=1 -artifact_prefix="$crashes/" \
         "$scratch" >"$out/logs/$name.log" 2>&1 || rc=$?
     local secs execs
     secs=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')

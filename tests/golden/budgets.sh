@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The cycle and size budgets (docs/testing-golden.md): measures the worst-case cycles of each interrupt
+# The cycle and size budgets (docs/testing.md): measures the worst-case cycles of each interrupt
 # of the ATmega88 application over the fig12 and fig13 runs (golden_budgets), the worst-case update of
 # each control law (bench_controllers' max column) and the flash bytes (text + data) of the images, then
 #   check:  fails when one measurement exceeds its entry in TABLE by more than its margin, naming it;
@@ -25,7 +25,7 @@ measured=$(measure)
 
 if [ "$mode" = update ]; then
     {
-        echo "# Cycle and size budgets, written by ./run golden-update (tests/golden/budgets.sh; docs/testing-golden.md)."
+        echo "# Cycle and size budgets, written by ./run golden-update (tests/golden/budgets.sh; docs/testing.md)."
         echo "# KIND NAME VALUE: isr = worst-case cycles from vector entry to reti over fig12 + fig13 (ATmega88 image),"
         echo "# law = worst-case cycles of one update (bench_controllers), size = flash bytes (text + data)."
         echo "# The check fails when cycles grow by more than ${CYCLE_MARGIN_PCT} % (at least 1) or a size by more than ${SIZE_MARGIN_BYTES} B."

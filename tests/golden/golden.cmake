@@ -1,4 +1,4 @@
-# Golden traces (docs/testing-golden.md): one CTest per tests/golden/manifest.txt entry replays its
+# Golden traces (docs/testing.md): one CTest per tests/golden/manifest.txt entry replays its
 # NAME.golden (pssim --golden-check, or the driver its header names), label "golden"; the checker's own
 # failure message; and the cycle and size budgets (budgets.sh against budgets.txt).
 set(_golden_dir ${CMAKE_SOURCE_DIR}/tests/golden)

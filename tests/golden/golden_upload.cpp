@@ -1,6 +1,6 @@
 // The golden trace of an upload through psboot: pssim's scenario language sends text lines only, so
 // this driver plays avrdude -c arduino's STK500 exchange (tests/support/stk500_client.hpp) in
-// simulated time and records the board with pssim's GoldenRecorder (docs/testing-golden.md).
+// simulated time and records the board with pssim's GoldenRecorder (docs/testing.md).
 // Usage: golden_upload --golden FILE | --golden-check FILE   (exit 0 same, 2 bad input, 4 a difference)
 #include <cstdio>
 #include <cstring>

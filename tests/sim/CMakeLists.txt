@@ -86,6 +86,6 @@ add_test(NAME study_heating_reduced
 set_tests_properties(study_heating_reduced PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED heater_identified)
 
 # One simulated hour of pssoak (./run soak runs 24): random commands, bytes, saves, power cuts, invariants
-# checked (docs/testing-soak.md). About 11 s of CPU (more under ASan).
+# checked (docs/testing.md). About 11 s of CPU (more under ASan).
 add_test(NAME soak_one_hour COMMAND pssoak --hours 1 --seed 1)
 set_tests_properties(soak_one_hour PROPERTIES LABELS soak TIMEOUT 600)

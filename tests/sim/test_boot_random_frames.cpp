@@ -120,14 +120,18 @@ struct Stream {
             if (b[i] == kEnterProgmode && b[i + 1] == kEop) b[i] = 0x51;
     }
     // Syncs until one is answered, as avrdude does (a frame may still wait for up to 255 data bytes);
-    // the application, if it runs, resets into psboot at "0 " at the start of a line.
+    // the application, if it runs, resets into psboot at "0 " at the start of a line. A line break first,
+    // and again every 20 attempts: one sent while the application was just starting is lost (its UART
+    // is not on yet), and its syncs then only lengthen a line that is not at its start (met at frame
+    // 2486 of this seed once the panel was in the image).
     bool resync() {
-        send({'\n', '0', ' '}, 0.05);
-        for (int attempt = 0; attempt < 300; ++attempt)
+        for (int attempt = 0; attempt < 300; ++attempt) {
+            if (attempt % 20 == 0) send({'\n', '0', ' '}, 0.05);
             if (client.transact({0x30, kEop}, 2, 0.005) == Bytes{0x14, 0x10}) {
                 drain();  // the answers to the syncs before it
                 if (client.transact({0x30, kEop}, 2, 0.05) == Bytes{0x14, 0x10}) return true;
             }
+        }
         return false;
     }
     // Runs until nothing has been sent for 10 ms.

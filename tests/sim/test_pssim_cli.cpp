@@ -209,7 +209,18 @@ TEST(PssimCli, DamagedAvrElfIsRefusedNotACrash) {
 TEST(PssimCli, ElfWithTooLargeEepromSectionIsRefused) {
     const auto r = pssim("--firmware " PSC_SOURCE_DIR "/tests/fuzz/corpus/fuzz_elf/eeprom-too-large.elf --duration 0.1");
     EXPECT_EQ(r.status, 2) << r.out;
-    EXPECT_TRUE(contains(r.out, ": its .eeprom (651 B) or .fuse (0 B) section is larger than the chip's")) << r.out;
+    // (its flash range wraps too: refused by that check, before the .eeprom's)
+    EXPECT_TRUE(contains(r.out, ": its .eeprom (651 B) or .fuse (0 B) section is larger than the chip's") ||
+                contains(r.out, ": image larger than the 8 KB flash"))
+        << r.out;
+}
+
+// fuzz_elf (the CI smoke): an ELF whose flash base plus size wrapped past 2^32 passed the size check and
+// avr_load_firmware's copy crashed (SIGSEGV)
+TEST(PssimCli, ElfWhoseFlashRangeWrapsIsRefused) {
+    const auto r = pssim("--firmware " PSC_SOURCE_DIR "/tests/fuzz/corpus/fuzz_elf/flash-base-wraps.elf --duration 0.1");
+    EXPECT_EQ(r.status, 2) << r.out;
+    EXPECT_TRUE(contains(r.out, "image larger than the 8 KB flash")) << r.out;
 }
 
 // Issue 12 item 12: simavr's reader printed "invalid checksum", loaded the lines before it, and the AVR

@@ -1,5 +1,5 @@
 // Golden traces: a compact, diffable text record of what the chip did to the outside world, one event
-// per line stamped with its cycle (docs/testing-golden.md), and the replay check against a recorded one.
+// per line stamped with its cycle (docs/testing.md), and the replay check against a recorded one.
 //
 //   # pssim golden trace 1                 header: how the run was made (GoldenHeader), so a check can
 //   # firmware fw/pscontrol.elf            replay it without the options being repeated
@@ -53,7 +53,7 @@ struct GoldenMismatch {
     uint32_t pc = 0;         // where the chip was when the replayed event started (byte address)
     std::string function;    // the ELF function containing pc, or "" if unknown
 };
-// The message pssim and the drivers print (docs/testing-golden.md shows one).
+// The message pssim and the drivers print (docs/testing.md shows one).
 std::string describe(const GoldenMismatch& m, const std::string& file, uint32_t frequency_hz);
 
 // Records the events of a board while it runs. Construct after the Board, before board.start() (so it

@@ -47,8 +47,12 @@ bool uart_write(const char* s) {
     world().tx += s;
     return true;
 }
-uint16_t uart_rx_dropped() { return 0; }
-uint16_t uart_tx_dropped() { return 0; }
+// the loss counters `status` reads by address
+namespace uart_detail {
+volatile uint16_t g_rx_dropped;
+uint16_t g_tx_dropped;
+}  // namespace uart_detail
+volatile sampler_detail::Sampler sampler_detail::g_s;
 
 // text.hpp: the firmware's output helpers (text.cpp is AVR assembler), the same text
 char* g_text_to = nullptr;
@@ -100,7 +104,7 @@ bool control_take_sample(Sample& s) {
 uint8_t g_event_source;
 void event(EventKind kind, uint8_t) { world().events.push_back(kind); }
 void event(EventKind kind) { event(kind, 0); }
-uint16_t events_lost() { return 0; }
+uint16_t g_events_lost;
 static uint8_t g_listed;
 void events_list_begin() { g_listed = 0; }
 bool events_list_next(Event& e) {
@@ -109,7 +113,6 @@ bool events_list_next(Event& e) {
     ++g_listed;
     return true;
 }
-uint16_t sampler_overruns() { return 0; }
 
 // store: a save completes at the next service; load gives the last saved set
 bool store_load(ParamSet& p, StoreState& st) {
