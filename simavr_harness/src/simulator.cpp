@@ -1,6 +1,7 @@
 #include "pssim/simulator.hpp"
 
 #include "fuse_reads.hpp"
+#include "pssim/elf_firmware.hpp"
 #include "pssim/ihex.hpp"
 
 #include <simavr/avr_uart.h>
@@ -19,8 +20,10 @@
 #include <chrono>
 #include <cstdarg>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <initializer_list>
 #include <thread>
 
 namespace pssim {
@@ -254,28 +257,28 @@ Simulator::~Simulator() {
 void Simulator::load_image(const std::string& path, bool bootloader) {
     if (is_elf(path)) {
         check_avr_elf(path);  // libsimavr's reader crashes on some ELFs for other machines (/bin/ls)
-        auto fw = std::make_unique<elf_firmware_t>();
-        std::memset(fw.get(), 0, sizeof *fw);
-        if (elf_read_firmware(path.c_str(), fw.get()) != 0 || fw->flashsize == 0)
+        const auto image = std::make_unique<ElfFirmware>(*avr_);  // a few KB: not on the stack
+        elf_firmware_t& fw = image->get();
+        if (image->read(path.c_str()) != 0 || fw.flashsize == 0)
             throw InputError(path + ": not a readable AVR ELF image");
-        if (bootloader && fw->flashbase == 0)
+        if (bootloader && fw.flashbase == 0)
             throw InputError(path + ": bootloader ELF loads at 0 (no __vectors symbol in the boot section); "
                                     "give the .hex instead");
         // (not base + size > flash: a base near 2^32 wraps that sum; tests/fuzz/fuzz_elf, SIGSEGV in memcpy)
-        if (fw->flashbase > flash_size() || fw->flashsize > flash_size() - fw->flashbase)
+        if (fw.flashbase > flash_size() || fw.flashsize > flash_size() - fw.flashbase)
             throw InputError(path + ": image larger than the " + std::to_string(flash_size() / 1024) + " KB flash");
         // avr_load_firmware copies .eeprom and .fuse without a bound (tests/fuzz/fuzz_elf: a 651-byte .eeprom)
-        if (fw->eesize > avr_->e2end + 1u || fw->fusesize > sizeof avr_->fuse)
-            throw InputError(path + ": its .eeprom (" + std::to_string(fw->eesize) + " B) or .fuse (" +
-                             std::to_string(fw->fusesize) + " B) section is larger than the chip's");
-        avr_load_firmware(avr_, fw.get());
+        if (fw.eesize > avr_->e2end + 1u || fw.fusesize > sizeof avr_->fuse)
+            throw InputError(path + ": its .eeprom (" + std::to_string(fw.eesize) + " B) or .fuse (" +
+                             std::to_string(fw.fusesize) + " B) section is larger than the chip's");
+        avr_load_firmware(avr_, &fw);
         avr_->frequency = frequency_;  // an .mmcu section must not change the clock we run at
         avr_->vcc = avr_->avcc = avr_->aref = 5000;
-        if (bootloader) boot_address_ = fw->flashbase;
+        if (bootloader) boot_address_ = fw.flashbase;
         if (!bootloader) {
             // the stack may grow down to _end, the end of .data, .bss and .noinit
             const uint32_t end = elf_symbol(path, "_end");
-            bss_end_ = end ? uint16_t(end & 0xFFFF) : uint16_t(device_.sram_start + fw->datasize + fw->bsssize);
+            bss_end_ = end ? uint16_t(end & 0xFFFF) : uint16_t(device_.sram_start + fw.datasize + fw.bsssize);
         }
         return;
     }

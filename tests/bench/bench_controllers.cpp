@@ -17,6 +17,7 @@
 
 #include "bench_protocol.hpp"
 #include "pscontrol/controller.hpp"
+#include "pssim/elf_firmware.hpp"
 
 namespace {
 
@@ -135,17 +136,16 @@ void quiet_logger(avr_t*, const int level, const char* format, va_list ap) {
 int main(int argc, char** argv) {
     avr_global_logger_set(quiet_logger);
     const std::string elf = argc > 1 ? argv[1] : BENCH_ELF;
-    elf_firmware_t fw;
-    std::memset(&fw, 0, sizeof fw);
-    if (elf_read_firmware(elf.c_str(), &fw) != 0) {
+    avr_t* avr = avr_make_mcu_by_name("atmega88");
+    avr_init(avr);
+    pssim::ElfFirmware image(*avr);
+    if (image.read(elf.c_str()) != 0) {
         std::fprintf(stderr, "bench_controllers: cannot read %s\n", elf.c_str());
         return 2;
     }
-    avr_t* avr = avr_make_mcu_by_name("atmega88");
-    avr_init(avr);
     avr->frequency = 8000000;
     avr->log = LOG_WARNING;
-    avr_load_firmware(avr, &fw);
+    avr_load_firmware(avr, &image.get());
     Capture cap;
     cap.avr = avr;
     avr_register_io_write(avr, bench::kGpior0, on_gpior0, &cap);
