@@ -70,6 +70,10 @@ void Soak::fail(const std::string& what) const {
     throw Failure("at " + clock_text(now()) + " simulated (seed " + std::to_string(opt_.seed) + "): " + what);
 }
 
+void Soak::expect_answer(const std::string& line, const std::string& got, const std::string& want) const {
+    if (got != want) fail("'" + shown(line) + "' answered '" + got + "', expected '" + want + "'");
+}
+
 void Soak::schedule_cut() {
     if (!opt_.saves_and_cuts) return;
     if (next_cut_ < now() + kNoCutWithinS) next_cut_ = now() + kNoCutWithinS + draw(rng_, 300, 3300);
@@ -207,7 +211,7 @@ void Soak::exec(const Command& c) {
                 return;
             }
             const std::string want = std::string("ok ") + param_name(c.id) + "=" + value_text(c.id, c.raw);
-            if (r != want) fail("'" + c.line + "' answered '" + r + "', expected '" + want + "'");
+            expect_answer(c.line, r, want);
             const bool to_manual = model_.get(ParamId::mode) == 1 && p.get(ParamId::mode) == 0;
             model_ = p;
             if (to_manual) adopt_m();
@@ -221,7 +225,7 @@ void Soak::exec(const Command& c) {
         case Command::get_one: {
             const std::string r = exec_line(c.line);
             const std::string want = std::string("ok ") + param_name(c.id) + "=" + value_text(c.id, model_.get(c.id));
-            if (r != want) fail("'" + c.line + "' answered '" + r + "', expected '" + want + "'");
+            expect_answer(c.line, r, want);
             return;
         }
         case Command::status: return check_status(exec_line(c.line));
@@ -234,12 +238,12 @@ void Soak::exec(const Command& c) {
         case Command::log: {
             const std::string r = exec_line(c.line);
             ++sum_.log_commands;
-            if (r != c.expect_prefix) fail("'" + c.line + "' answered '" + r + "', expected '" + c.expect_prefix + "'");
+            expect_answer(c.line, r, c.expect_prefix);
             return;
         }
         case Command::defaults: {
             const std::string r = exec_line(c.line);
-            if (r != "ok defaults") fail("'defaults' answered '" + r + "'");
+            expect_answer(c.line, r, "ok defaults");
             model_ = defaults();  // in auto: m is the default's
             return;
         }
@@ -260,7 +264,7 @@ void Soak::exec(const Command& c) {
         }
         case Command::invalid: {
             const std::string r = exec_line(c.line);
-            if (r != c.expect_prefix) fail("'" + shown(c.line) + "' answered '" + r + "', expected '" + c.expect_prefix + "'");
+            expect_answer(c.line, r, c.expect_prefix);
             return;
         }
     }

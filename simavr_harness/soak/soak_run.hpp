@@ -68,6 +68,8 @@ private:
     void retire_board();
     bool has_saved_match(bool has, const pscontrol::ParamSet& stored, uint16_t seq) const;
     void fail(const std::string& what) const;
+    // fails unless the command `line` was answered `want`
+    void expect_answer(const std::string& line, const std::string& got, const std::string& want) const;
     void run_to(double t_abs);  // runs the board; throws Cut
     void wait_replies(size_t n, double timeout);
     std::string exec_line(const std::string& line, double timeout = 1.0);

@@ -21,6 +21,7 @@
 #include "pssim/ihex.hpp"
 #include "pssim/runner.hpp"
 #include "pssim/scenario.hpp"
+#include "scenario_error.hpp"
 #include "pssim/vcd.hpp"
 #include "stk500_client.hpp"
 
@@ -305,41 +306,25 @@ TEST(Harness, VcdFileHasTheSignals) {
 }
 
 TEST(Scenario, MalformedLinesNameTheFileAndLine) {
-    auto err = [](const std::string& text) {
-        try {
-            parse_scenario_text(text, "s.txt");
-        } catch (const InputError& e) {
-            return std::string(e.what());
-        }
-        return std::string("no error");
-    };
-    EXPECT_EQ(err("0.1 uart hi\nabc uart x\n").substr(0, 7), "s.txt:2");
-    EXPECT_NE(err("1 load sideways\n").find("s.txt:1"), std::string::npos);
-    EXPECT_NE(err("1 adc 9 1.0\n").find("0..7"), std::string::npos);
-    EXPECT_NE(err("1 fly away\n").find("unknown command 'fly'"), std::string::npos);
-    EXPECT_NE(err("1\n").find("needs a command"), std::string::npos);
-    EXPECT_NE(err("-1 end\n").find("negative"), std::string::npos);
-    EXPECT_EQ(err("# comment\n\n0.5 load on\n0.6 load off\n1 end\n"), "no error");
+    EXPECT_EQ(scenario_error("0.1 uart hi\nabc uart x\n").substr(0, 7), "s.txt:2");
+    EXPECT_NE(scenario_error("1 load sideways\n").find("s.txt:1"), std::string::npos);
+    EXPECT_NE(scenario_error("1 adc 9 1.0\n").find("0..7"), std::string::npos);
+    EXPECT_NE(scenario_error("1 fly away\n").find("unknown command 'fly'"), std::string::npos);
+    EXPECT_NE(scenario_error("1\n").find("needs a command"), std::string::npos);
+    EXPECT_NE(scenario_error("-1 end\n").find("negative"), std::string::npos);
+    EXPECT_EQ(scenario_error("# comment\n\n0.5 load on\n0.6 load off\n1 end\n"), "no error");
     EXPECT_THROW(preset_scenario("fig99"), InputError);
 }
 
 // Found by tests/fuzz/fuzz_scenario: numbers beyond an int as a channel or button (int() of them was
 // undefined behaviour), and a press whose release time overflows to infinity.
 TEST(Scenario, HugeNumbersAreRefusedNotConverted) {
-    auto err = [](const std::string& text) {
-        try {
-            parse_scenario_text(text, "s.txt");
-        } catch (const InputError& e) {
-            return std::string(e.what());
-        }
-        return std::string("no error");
-    };
-    EXPECT_EQ(err("1 adc 1e300 2.5\n"), "s.txt:1: ADC channel must be 0..7");
-    EXPECT_EQ(err("1 adc -1e300 2.5\n"), "s.txt:1: ADC channel must be 0..7");
-    EXPECT_EQ(err("1 button 3e96 press\n"), "s.txt:1: button must be 0..3");
-    EXPECT_EQ(err("1 button 0.5 press\n"), "s.txt:1: button must be 0..3");
-    EXPECT_EQ(err("1e308 press S1 1e308\n"), "s.txt:1: the release time is not a number");
-    EXPECT_EQ(err("1 adc 4 2.5\n1 button 3 press\n1e300 press S1 1e300\n"), "no error");
+    EXPECT_EQ(scenario_error("1 adc 1e300 2.5\n"), "s.txt:1: ADC channel must be 0..7");
+    EXPECT_EQ(scenario_error("1 adc -1e300 2.5\n"), "s.txt:1: ADC channel must be 0..7");
+    EXPECT_EQ(scenario_error("1 button 3e96 press\n"), "s.txt:1: button must be 0..3");
+    EXPECT_EQ(scenario_error("1 button 0.5 press\n"), "s.txt:1: button must be 0..3");
+    EXPECT_EQ(scenario_error("1e308 press S1 1e308\n"), "s.txt:1: the release time is not a number");
+    EXPECT_EQ(scenario_error("1 adc 4 2.5\n1 button 3 press\n1e300 press S1 1e300\n"), "no error");
 }
 
 TEST(Scenario, PresetsFollowThePaper) {

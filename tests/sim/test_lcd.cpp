@@ -9,6 +9,7 @@
 #include "pssim/board.hpp"
 #include "pssim/runner.hpp"
 #include "pssim/scenario.hpp"
+#include "scenario_error.hpp"
 
 using namespace pssim;
 
@@ -244,21 +245,14 @@ TEST(Scenario, PressAndHoldLines) {
 }
 
 TEST(Scenario, PressAndHoldErrorsNameTheFileAndLine) {
-    auto err = [](const std::string& text) {
-        try {
-            parse_scenario_text(text, "s.txt");
-        } catch (const InputError& e) {
-            return std::string(e.what());
-        }
-        return std::string("no error");
-    };
-    EXPECT_EQ(err("0.5 end\n1 press S5\n"), "s.txt:2: button 'S5' is not one of S1..S4");
-    EXPECT_EQ(err("1 press 2\n"), "s.txt:1: button '2' is not one of S1..S4");
-    EXPECT_EQ(err("1 press s2\n"), "s.txt:1: button 's2' is not one of S1..S4");
-    EXPECT_EQ(err("1 hold S3\n"), "s.txt:1: 'hold' takes a button S1..S4 and a duration in s");
-    EXPECT_EQ(err("1 press\n"), "s.txt:1: 'press' takes a button S1..S4 and an optional duration in s (default 0.1)");
-    EXPECT_EQ(err("1 press S1 0.1 0.2\n").substr(0, 8), "s.txt:1:");
-    EXPECT_EQ(err("1 hold S3 0\n"), "s.txt:1: the duration must be positive");
-    EXPECT_EQ(err("1 hold S3 long\n"), "s.txt:1: duration 'long' is not a number");
-    EXPECT_EQ(err("1 press S1 0.05\n2 hold S4 1\n"), "no error");
+    EXPECT_EQ(scenario_error("0.5 end\n1 press S5\n"), "s.txt:2: button 'S5' is not one of S1..S4");
+    EXPECT_EQ(scenario_error("1 press 2\n"), "s.txt:1: button '2' is not one of S1..S4");
+    EXPECT_EQ(scenario_error("1 press s2\n"), "s.txt:1: button 's2' is not one of S1..S4");
+    EXPECT_EQ(scenario_error("1 hold S3\n"), "s.txt:1: 'hold' takes a button S1..S4 and a duration in s");
+    EXPECT_EQ(scenario_error("1 press\n"),
+              "s.txt:1: 'press' takes a button S1..S4 and an optional duration in s (default 0.1)");
+    EXPECT_EQ(scenario_error("1 press S1 0.1 0.2\n").substr(0, 8), "s.txt:1:");
+    EXPECT_EQ(scenario_error("1 hold S3 0\n"), "s.txt:1: the duration must be positive");
+    EXPECT_EQ(scenario_error("1 hold S3 long\n"), "s.txt:1: duration 'long' is not a number");
+    EXPECT_EQ(scenario_error("1 press S1 0.05\n2 hold S4 1\n"), "no error");
 }
