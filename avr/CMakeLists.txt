@@ -133,9 +133,10 @@ endif()
 # The application: build/fw/pscontrol-<mcu>.elf/.hex (the linker refuses one above PSC_APP_LIMIT). The
 # product's (the ATmega88: PSC_PLAIN_NAMES) also as pscontrol.elf/.hex, with its bytes per module printed
 # (build/fw/pscontrol-atmega88.modules.txt, docs/firmware.md), and its twin with test hooks (test-hang:
-# stops feeding the watchdog) as pscontrol_test.elf/.hex, without the panel: the ATmega88's 7104 B do
-# not hold both (the panel leaves 16 B, the hook takes 32; its tests, the watchdog's and the bootloader's
-# upgrades, do not need the panel).
+# stops feeding the watchdog) as pscontrol_test.elf/.hex, without the panel. With it, the twin would fill
+# the ATmega88's 7104 B to 22 B (the panel image leaves 54 B, the hook takes 32), and every later byte of
+# the product would first break the twin; its tests, the watchdog's and the bootloader's upgrades, do not
+# need the panel.
 add_executable(pscontrol_fw ${PSCONTROL_SOURCES})
 target_compile_definitions(pscontrol_fw PRIVATE ${PSC_PANEL_DEFINITION})
 set_target_properties(pscontrol_fw PROPERTIES OUTPUT_NAME pscontrol-${AVR_MCU})
